@@ -13,4 +13,5 @@
 pub mod csg;
 pub mod io;
 pub mod lang;
+pub mod numfmt;
 pub mod span;

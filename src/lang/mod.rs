@@ -6,6 +6,7 @@
 //! `shared/reference/openscad-language.md`. This module knows nothing of meshing or rendering.
 
 pub mod ast;
+mod ast_print;
 pub mod diag;
 pub mod eval;
 pub mod functions;

@@ -1,0 +1,1 @@
+//! Number formatting as OpenSCAD prints numbers (placeholder).
