@@ -12,6 +12,8 @@ use std::fmt::Write as _;
 pub enum Severity {
     Error,
     Warning,
+    /// OpenSCAD's `DEPRECATED:` lines: a warning about a form that will go away.
+    Deprecated,
 }
 
 /// One error or warning.
@@ -48,6 +50,13 @@ impl Diagnostic {
         }
     }
 
+    pub fn deprecated(message: impl Into<String>, span: Option<Span>) -> Diagnostic {
+        Diagnostic {
+            severity: Severity::Deprecated,
+            ..Diagnostic::warning(message, span)
+        }
+    }
+
     pub fn with_label(mut self, label: impl Into<String>) -> Diagnostic {
         self.label = Some(label.into());
         self
@@ -67,6 +76,7 @@ impl Diagnostic {
         let kind = match self.severity {
             Severity::Error => "ERROR",
             Severity::Warning => "WARNING",
+            Severity::Deprecated => "DEPRECATED",
         };
         match self.span {
             Some(span) if (span.file.0 as usize) < sources.len() => {
@@ -81,7 +91,7 @@ impl Diagnostic {
     pub fn report(&self, sources: &SourceMap) -> String {
         let kind = match self.severity {
             Severity::Error => "error",
-            Severity::Warning => "warning",
+            Severity::Warning | Severity::Deprecated => "warning",
         };
         let mut out = format!("{kind}: {}\n", self.message);
         if let Some(span) = self.span.filter(|s| (s.file.0 as usize) < sources.len()) {
