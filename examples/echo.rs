@@ -7,6 +7,7 @@ fn main() {
         match m {
             csgkit::lang::eval::Message::Echo(t) => println!("ECHO: {t}"),
             csgkit::lang::eval::Message::Diagnostic(d) => println!("{}", d.openscad_line(&model.sources)),
+            csgkit::lang::eval::Message::Raw(t) => println!("{t}"),
         }
     }
     println!("nodes: {} failed: {}", model.tree.count(), model.failed);

@@ -7,9 +7,11 @@
 //! flattened, `%` subtrees dropped, bounding boxes on every node. Every node carries a
 //! [`Span`] back to the source. This module knows nothing of files, text or the language.
 
+pub mod bounds;
 pub mod lower;
+pub mod lowered;
 
-pub use lower::{LowerError, LoweredTree};
+pub use lower::{LowerError, LoweredTree, lower};
 
 use crate::span::Span;
 

@@ -66,8 +66,21 @@ impl SourceMap {
         SourceMap::default()
     }
 
+    /// Adds a file. The first file is the model; later files (included or used) are
+    /// named by their path relative to the model's directory, as OpenSCAD names them.
     pub fn add(&mut self, path: PathBuf, text: String) -> FileId {
-        self.files.push(SourceFile::new(path, text));
+        let mut file = SourceFile::new(path, text);
+        if let Some(root) = self.files.first() {
+            let canonical = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
+            let dir = match root.dir() {
+                d if d.as_os_str().is_empty() => Path::new("."),
+                d => d,
+            };
+            if let Ok(rel) = canonical(&file.path).strip_prefix(canonical(dir)) {
+                file.name = rel.to_string_lossy().into_owned();
+            }
+        }
+        self.files.push(file);
         FileId((self.files.len() - 1) as u32)
     }
 

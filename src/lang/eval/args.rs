@@ -78,7 +78,7 @@ impl Evaluator<'_> {
                 continue;
             }
             let v = match &p.default {
-                Some(d) => self.with_frame(defaults_env, |ev| ev.eval(d, defaults_env))?,
+                Some(d) => self.eval(d, defaults_env)?,
                 None => Value::Undef,
             };
             frame.set(&p.name, v);

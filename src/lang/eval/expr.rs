@@ -322,8 +322,8 @@ impl Evaluator<'_> {
         }
     }
 
-    /// A call `name(...)`: in each lexical frame, a function defined there, then a variable
-    /// holding a function; then the `use`d libraries; then the builtins.
+    /// A call `name(...)`: in each lexical frame, a variable holding a function, then a
+    /// function defined there, then the `use`d libraries; then the builtins.
     fn resolve_function_name(&mut self, name: &Rc<str>, env: &Env, span: Span) -> Callee {
         if is_special(name) {
             if let Some(v @ Value::Function(_)) = self.lookup_special(name) {
@@ -331,15 +331,17 @@ impl Evaluator<'_> {
             }
         } else {
             for frame in env.ancestors() {
+                // OpenSCAD 2021.01 looks at a variable holding a function before a named
+                // function of the same frame.
+                if let Some(v @ Value::Function(_)) = frame.get_local(name) {
+                    return self.callee_from_value(v, name, span);
+                }
                 if let Some(def) = frame.scope.as_ref().and_then(|s| s.function(name)) {
                     return Callee::User(UserFunction {
                         name: name.clone(),
                         keep: FunctionSource::Named(def.clone()),
                         env: frame.clone(),
                     });
-                }
-                if let Some(v @ Value::Function(_)) = frame.get_local(name) {
-                    return self.callee_from_value(v, name, span);
                 }
                 if let Some(f) = self.library_function(frame, name) {
                     return Callee::User(f);
@@ -437,11 +439,14 @@ impl Evaluator<'_> {
     /// A builtin function call.
     fn call_builtin(&mut self, name: &str, args: &[Argument], env: &Env, span: Span) -> EvalResult<Value> {
         if name == "is_undef" {
+            if args.len() != 1 {
+                self.warn("is_undef() number of parameters does not match", span);
+                return Ok(Value::Undef);
+            }
             // Does not warn for an unknown variable.
-            let v = match args.first().map(|a| &a.value) {
-                Some(Expr { kind: ExprKind::Var(n), span }) => self.lookup_variable(n, env, *span, false),
-                Some(e) => self.eval(e, env)?,
-                None => Value::Undef,
+            let v = match &args[0].value {
+                Expr { kind: ExprKind::Var(n), span } => self.lookup_variable(n, env, *span, false),
+                e => self.eval(e, env)?,
             };
             return Ok(Value::Bool(matches!(v, Value::Undef)));
         }
@@ -497,16 +502,16 @@ impl Evaluator<'_> {
                     }
                     self.with_frame(&frame, |ev| ev.eval_element(body, &frame, out))?;
                     self.check_vector_len(out.len(), e.span)?;
+                    // The updates run in order in the next iteration's frame, which starts
+                    // as a copy of this one: each sees the updates before it.
                     let next = Rc::new(Frame::child(env));
+                    for (name, v) in frame.vars_snapshot() {
+                        next.set(&name, v);
+                    }
                     for a in update {
                         if let Some(name) = &a.name {
-                            let v = self.with_frame(&frame, |ev| ev.eval(&a.value, &frame))?;
+                            let v = self.with_frame(&next, |ev| ev.eval(&a.value, &next))?;
                             next.set(name, v);
-                        }
-                    }
-                    for (name, v) in frame.vars_snapshot() {
-                        if !next.has_local(&name) {
-                            next.set(&name, v);
                         }
                     }
                     frame = next;

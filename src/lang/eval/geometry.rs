@@ -40,6 +40,40 @@ pub(crate) fn is_geometry_module(name: &str) -> bool {
     GEOMETRY_MODULES.contains(&name)
 }
 
+/// The parameters each builtin declares (OpenSCAD 2021.01); other named arguments warn.
+fn parameters(name: &str) -> &'static [&'static str] {
+    match name {
+        "cube" | "square" => &["size", "center"],
+        "sphere" | "circle" => &["r", "d"],
+        "cylinder" => &["h", "r1", "r2", "center", "r", "d", "d1", "d2"],
+        "polyhedron" => &["points", "faces", "convexity", "triangles"],
+        "polygon" => &["points", "paths", "convexity"],
+        "linear_extrude" => &[
+            "file", "layer", "height", "origin", "scale", "center", "twist", "slices", "convexity",
+        ],
+        "rotate_extrude" => &["file", "layer", "origin", "scale", "angle", "convexity"],
+        "translate" | "scale" | "mirror" => &["v"],
+        "rotate" => &["a", "v"],
+        "multmatrix" => &["m"],
+        "color" => &["c", "alpha"],
+        "render" => &["convexity"],
+        _ => &[],
+    }
+}
+
+/// A defined value that is not a finite number (OpenSCAD's `getDouble` fails on it).
+fn finite(v: Option<&Value>) -> Option<f64> {
+    num(v).filter(|x| x.is_finite())
+}
+
+fn echo_of(v: Option<&Value>) -> String {
+    v.map(Value::to_echo_string).unwrap_or_else(|| "undef".into())
+}
+
+fn defined(v: Option<&Value>) -> bool {
+    !matches!(v, None | Some(Value::Undef))
+}
+
 /// Primitives ignore their child block; everything else instantiates it.
 pub(crate) fn takes_children(kind: &NodeKind) -> bool {
     !matches!(
@@ -144,11 +178,31 @@ impl Evaluator<'_> {
     }
 
     pub(crate) fn geometry_kind(&mut self, name: &str, a: &[ArgValue], span: Span) -> EvalResult<NodeKind> {
+        let declared = parameters(name);
+        for arg in a {
+            if let Some(n) = arg.name.as_ref().filter(|n| !n.starts_with('$')) {
+                if !declared.contains(&&**n) {
+                    self.warn(format!("variable {n} not specified as parameter"), arg.span);
+                }
+            }
+        }
         Ok(match name {
             "cube" => {
-                let size = match pick(a, "size", 0) {
+                let v = pick(a, "size", 0);
+                let size = match v {
                     Some(Value::Number(s)) => [*s; 3],
-                    v => vec_n::<3>(v).unwrap_or([1.0; 3]),
+                    _ => vec_n::<3>(v).unwrap_or_else(|| {
+                        if defined(v) {
+                            self.warn(
+                                format!(
+                                    "Unable to convert cube(size={}, ...) parameter to a number or a vec3 of numbers",
+                                    echo_of(v)
+                                ),
+                                span,
+                            );
+                        }
+                        [1.0; 3]
+                    }),
                 };
                 NodeKind::Cube {
                     size,
@@ -156,10 +210,7 @@ impl Evaluator<'_> {
                 }
             }
             "sphere" => {
-                let mut r = num(pick(a, "r", 0)).unwrap_or(1.0);
-                if let Some(d) = num(pick(a, "d", usize::MAX)) {
-                    r = d / 2.0;
-                }
+                let r = self.radius(a, "r", "d", 0).unwrap_or(1.0);
                 NodeKind::Sphere {
                     r,
                     facets: self.facets(span),
@@ -178,9 +229,21 @@ impl Evaluator<'_> {
                 }
             }
             "square" => {
-                let size = match pick(a, "size", 0) {
+                let v = pick(a, "size", 0);
+                let size = match v {
                     Some(Value::Number(s)) => [*s; 2],
-                    v => vec_n::<2>(v).unwrap_or([1.0; 2]),
+                    _ => vec_n::<2>(v).unwrap_or_else(|| {
+                        if defined(v) {
+                            self.warn(
+                                format!(
+                                    "Unable to convert square(size={}, ...) parameter to a number or a vec2 of numbers",
+                                    echo_of(v)
+                                ),
+                                span,
+                            );
+                        }
+                        [1.0; 2]
+                    }),
                 };
                 NodeKind::Square {
                     size,
@@ -188,10 +251,7 @@ impl Evaluator<'_> {
                 }
             }
             "circle" => {
-                let mut r = num(pick(a, "r", 0)).unwrap_or(1.0);
-                if let Some(d) = num(pick(a, "d", usize::MAX)) {
-                    r = d / 2.0;
-                }
+                let r = self.radius(a, "r", "d", 0).unwrap_or(1.0);
                 NodeKind::Circle {
                     r,
                     facets: self.facets(span),
@@ -219,7 +279,17 @@ impl Evaluator<'_> {
                 })
             }
             "translate" => {
-                let v = vec23(pick(a, "v", 0), 0.0).unwrap_or([0.0; 3]);
+                let arg = pick(a, "v", 0);
+                let v = finite3(vec23(arg, 0.0)).unwrap_or_else(|| {
+                    self.warn(
+                        format!(
+                            "Unable to convert translate({}) parameter to a vec3 or vec2 of numbers",
+                            echo_of(arg)
+                        ),
+                        span,
+                    );
+                    [0.0; 3]
+                });
                 let mut m = IDENTITY;
                 for (row, t) in m.iter_mut().zip(v) {
                     row[3] = t;
@@ -227,23 +297,48 @@ impl Evaluator<'_> {
                 NodeKind::Transform(m)
             }
             "scale" => {
-                let v = match pick(a, "v", 0) {
-                    Some(Value::Number(s)) => [*s; 3],
-                    v => vec23(v, 1.0).unwrap_or([1.0; 3]),
-                };
+                let arg = pick(a, "v", 0);
+                let v = match finite(arg) {
+                    Some(s) => Some([s; 3]),
+                    None => finite3(vec23(arg, 1.0)),
+                }
+                .unwrap_or_else(|| {
+                    self.warn(
+                        format!(
+                            "Unable to convert scale({}) parameter to a number, a vec3 or vec2 of numbers or a number",
+                            echo_of(arg)
+                        ),
+                        span,
+                    );
+                    [1.0; 3]
+                });
                 let mut m = IDENTITY;
                 for (i, s) in v.into_iter().enumerate() {
                     m[i][i] = s;
                 }
                 NodeKind::Transform(m)
             }
-            "rotate" => NodeKind::Transform(rotation(pick(a, "a", 0), pick(a, "v", 1))),
+            "rotate" => {
+                let (m, warning) = rotation(pick(a, "a", 0), pick(a, "v", 1));
+                self.warn_opt(warning, span);
+                NodeKind::Transform(m)
+            }
             "mirror" => {
-                let v = vec23(pick(a, "v", 0), 0.0).unwrap_or([1.0, 0.0, 0.0]);
+                let arg = pick(a, "v", 0);
+                let v = finite3(vec23(arg, 0.0)).unwrap_or_else(|| {
+                    self.warn(
+                        format!(
+                            "Unable to convert mirror({}) parameter to a vec3 or vec2 of numbers",
+                            echo_of(arg)
+                        ),
+                        span,
+                    );
+                    [1.0, 0.0, 0.0]
+                });
                 NodeKind::Transform(mirror(v))
             }
             "multmatrix" => NodeKind::Transform(multmatrix(pick(a, "m", 0))),
-            "color" => NodeKind::Color(color(pick(a, "c", 0), num(pick(a, "alpha", 1)))),
+            "color" => NodeKind::Color(self.color(pick(a, "c", 0), num(pick(a, "alpha", 1)), span)),
             "render" => NodeKind::Render {
                 convexity: num(pick(a, "convexity", 0)).unwrap_or(1.0),
             },
@@ -256,35 +351,82 @@ impl Evaluator<'_> {
 
     fn cylinder(&mut self, a: &[ArgValue], span: Span) -> NodeKind {
         let h = num(pick(a, "h", 0)).unwrap_or(1.0);
-        let mut r1 = 1.0;
-        let mut r2 = 1.0;
-        if let Some(r) = num(pick(a, "r", usize::MAX)) {
-            r1 = r;
-            r2 = r;
+        let r = num(pick(a, "r", usize::MAX));
+        let r1 = num(pick(a, "r1", 1));
+        let r2 = num(pick(a, "r2", 2));
+        if r.is_some() && (r1.is_some() || r2.is_some()) {
+            self.warn("Cylinder parameters ambiguous", span);
         }
-        if let Some(r) = num(pick(a, "r1", 1)) {
-            r1 = r;
+        let both = self.radius(a, "r", "d", usize::MAX);
+        let mut lo = both.unwrap_or(1.0);
+        let mut hi = lo;
+        if let Some(x) = self.radius(a, "r1", "d1", 1) {
+            lo = x;
         }
-        if let Some(r) = num(pick(a, "r2", 2)) {
-            r2 = r;
-        }
-        if let Some(d) = num(pick(a, "d", usize::MAX)) {
-            r1 = d / 2.0;
-            r2 = d / 2.0;
-        }
-        if let Some(d) = num(pick(a, "d1", usize::MAX)) {
-            r1 = d / 2.0;
-        }
-        if let Some(d) = num(pick(a, "d2", usize::MAX)) {
-            r2 = d / 2.0;
+        if let Some(x) = self.radius(a, "r2", "d2", 2) {
+            hi = x;
         }
         NodeKind::Cylinder {
             h,
-            r1,
-            r2,
+            r1: lo,
+            r2: hi,
             center: bool_arg(pick(a, "center", 3)).unwrap_or(false),
             facets: self.facets(span),
         }
+    }
+
+    /// A radius given as `r` or as diameter `d` (which wins, with OpenSCAD's warning).
+    fn radius(&mut self, a: &[ArgValue], r: &str, d: &str, pos: usize) -> Option<f64> {
+        let rv = num(pick(a, r, pos));
+        match num(pick(a, d, usize::MAX)) {
+            Some(dv) => {
+                if rv.is_some() {
+                    let span = a.iter().find(|x| x.name.as_deref() == Some(d)).map(|x| x.span);
+                    self.warn(
+                        format!("Ignoring radius variable '{r}' as diameter '{d}' is defined too."),
+                        span.unwrap_or_default(),
+                    );
+                }
+                Some(dv / 2.0)
+            }
+            None => rv,
+        }
+    }
+
+    /// `color(c, alpha)`: a vector (missing components 1), a name or `#hex`; invalid gives
+    /// `[-1, -1, -1, alpha]`.
+    fn color(&mut self, c: Option<&Value>, alpha: Option<f64>, span: Span) -> [f64; 4] {
+        let mut rgba = match c {
+            Some(Value::Vector(items)) => {
+                let mut out = [1.0; 4];
+                for (o, x) in out.iter_mut().zip(items.iter()) {
+                    if let Value::Number(x) = x {
+                        *o = *x;
+                    }
+                }
+                for x in out {
+                    if !(0.0..=1.0).contains(&x) {
+                        self.warn(
+                            format!(
+                                "color() expects numbers between 0.0 and 1.0. Value of {x:.1} is out of range"
+                            ),
+                            span,
+                        );
+                    }
+                }
+                out
+            }
+            Some(Value::Str(s)) => parse_color(s).unwrap_or_else(|| {
+                self.warn(format!("Unable to parse color \"{s}\""), span);
+                self.raw_line("Please see https://en.wikipedia.org/wiki/Web_colors");
+                [-1.0, -1.0, -1.0, 1.0]
+            }),
+            _ => [-1.0, -1.0, -1.0, 1.0],
+        };
+        if let Some(a) = alpha {
+            rgba[3] = a;
+        }
+        rgba
     }
 
     fn linear_extrude(&mut self, a: &[ArgValue], span: Span) -> NodeKind {
@@ -308,39 +450,75 @@ impl Evaluator<'_> {
     }
 }
 
-/// `rotate(a)`: a vector of angles (about X, then Y, then Z) or an angle about axis `v`.
-fn rotation(a: Option<&Value>, v: Option<&Value>) -> Matrix4 {
+/// `rotate(a)`: a vector of angles (about X, then Y, then Z) or an angle about axis `v`,
+/// with OpenSCAD's warning when an argument cannot be used.
+fn rotation(a: Option<&Value>, v: Option<&Value>) -> (Matrix4, Option<String>) {
+    let v_given = defined(v);
     match a {
         Some(Value::Vector(items)) => {
+            let mut ok = items.len() <= 3;
             let mut ang = [0.0; 3];
             for (o, x) in ang.iter_mut().zip(items.iter()) {
-                *o = num(Some(x)).unwrap_or(0.0);
+                match finite(Some(x)) {
+                    Some(x) => *o = x,
+                    None => ok = false,
+                }
             }
             let [sx, sy, sz] = ang.map(sin_degrees);
             let [cx, cy, cz] = ang.map(cos_degrees);
-            from3([
+            let m = from3([
                 [cy * cz, cz * sx * sy - cx * sz, cx * cz * sy + sx * sz],
                 [cy * sz, cx * cz + sx * sy * sz, -cz * sx + cx * sy * sz],
                 [-sy, cy * sx, cx * cy],
-            ])
+            ]);
+            let (ae, ve) = (echo_of(a), echo_of(v));
+            let warning = match (ok, v_given) {
+                (true, true) => Some(format!(
+                    "When parameter a is supplied as vector, v is ignored rotate(a={ae}, v={ve})"
+                )),
+                (true, false) => None,
+                (false, true) => Some(format!("Problem converting rotate(a={ae}, v={ve}) parameter")),
+                (false, false) => Some(format!("Problem converting rotate(a={ae}) parameter")),
+            };
+            (m, warning)
         }
-        Some(Value::Number(angle)) => {
-            let axis = vec23(v, 0.0).unwrap_or([0.0, 0.0, 1.0]);
-            let len = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
-            if len == 0.0 || !len.is_finite() {
-                return IDENTITY;
-            }
-            let [x, y, z] = axis.map(|c| c / len);
-            let (s, c) = (sin_degrees(*angle), cos_degrees(*angle));
-            let t = 1.0 - c;
-            from3([
-                [x * x * t + c, x * y * t - z * s, x * z * t + y * s],
-                [y * x * t + z * s, y * y * t + c, y * z * t - x * s],
-                [z * x * t - y * s, z * y * t + x * s, z * z * t + c],
-            ])
+        _ => {
+            let angle = finite(a);
+            let axis = finite3(vec23(v, 0.0));
+            let warning = if v_given && axis.is_none() {
+                Some(match angle {
+                    Some(_) => format!("Problem converting rotate(..., v={}) parameter", echo_of(v)),
+                    None => format!(
+                        "Problem converting rotate(a={}, v={}) parameter",
+                        echo_of(a),
+                        echo_of(v)
+                    ),
+                })
+            } else if angle.is_none() {
+                Some(format!("Problem converting rotate(a={}) parameter", echo_of(a)))
+            } else {
+                None
+            };
+            let [x, y, z] = axis.unwrap_or([0.0, 0.0, 1.0]);
+            (angle_axis(angle.unwrap_or(0.0), [x, y, z]), warning)
         }
-        _ => IDENTITY,
     }
+}
+
+/// Rotation by `angle` degrees about `axis` (Rodrigues), exact at special angles.
+fn angle_axis(angle: f64, axis: [f64; 3]) -> Matrix4 {
+    let len = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+    if len == 0.0 || !len.is_finite() {
+        return IDENTITY;
+    }
+    let [x, y, z] = axis.map(|c| c / len);
+    let (s, c) = (sin_degrees(angle), cos_degrees(angle));
+    let t = 1.0 - c;
+    from3([
+        [x * x * t + c, x * y * t - z * s, x * z * t + y * s],
+        [y * x * t + z * s, y * y * t + c, y * z * t - x * s],
+        [z * x * t - y * s, z * y * t + x * s, z * z * t + c],
+    ])
 }
 
 fn from3(r: [[f64; 3]; 3]) -> Matrix4 {
@@ -391,26 +569,9 @@ fn multmatrix(v: Option<&Value>) -> Matrix4 {
     m
 }
 
-/// `color(c, alpha)`: a vector (missing components 1), a name or `#hex`; invalid gives
-/// `[-1, -1, -1, alpha]`.
-fn color(c: Option<&Value>, alpha: Option<f64>) -> [f64; 4] {
-    let mut rgba = match c {
-        Some(Value::Vector(items)) => {
-            let mut out = [1.0; 4];
-            for (o, x) in out.iter_mut().zip(items.iter()) {
-                if let Value::Number(x) = x {
-                    *o = *x;
-                }
-            }
-            out
-        }
-        Some(Value::Str(s)) => parse_color(s).unwrap_or([-1.0, -1.0, -1.0, 1.0]),
-        _ => [-1.0, -1.0, -1.0, 1.0],
-    };
-    if let Some(a) = alpha {
-        rgba[3] = a;
-    }
-    rgba
+/// All three components finite.
+fn finite3(v: Option<[f64; 3]>) -> Option<[f64; 3]> {
+    v.filter(|c| c.iter().all(|x| x.is_finite()))
 }
 
 #[cfg(test)]
@@ -424,8 +585,8 @@ mod tests {
             Value::Number(0.0),
             Value::Number(30.0),
         ]));
-        let a = rotation(Some(&v), None);
-        let b = rotation(Some(&Value::Number(30.0)), None);
+        let a = rotation(Some(&v), None).0;
+        let b = rotation(Some(&Value::Number(30.0)), None).0;
         for i in 0..4 {
             for j in 0..4 {
                 assert!((a[i][j] - b[i][j]).abs() < 1e-15);

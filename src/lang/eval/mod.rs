@@ -31,6 +31,8 @@ pub enum Message {
     /// The text after `ECHO: `.
     Echo(String),
     Diagnostic(Diagnostic),
+    /// A continuation line printed as it is (OpenSCAD prints some messages over two lines).
+    Raw(String),
 }
 
 /// Limits and run-mode settings.
@@ -214,6 +216,10 @@ impl<'o> Evaluator<'o> {
     pub(crate) fn abort<T>(&mut self, diag: Diagnostic) -> EvalResult<T> {
         self.error(diag);
         Err(Abort)
+    }
+
+    pub(crate) fn raw_line(&mut self, text: &str) {
+        self.message(Message::Raw(text.to_string()));
     }
 
     pub(crate) fn echo(&mut self, text: String) {

@@ -337,7 +337,7 @@ impl Evaluator<'_> {
             Some(other) => {
                 self.warn(
                     format!(
-                        "Bad parameter type ({}) for children, only accept: empty, number, vector, range.",
+                        "Bad parameter type ({}) for children, only accept: empty, number, vector, range",
                         other.to_echo_string()
                     ),
                     span,
@@ -351,7 +351,13 @@ impl Evaluator<'_> {
 
     fn child_index(&mut self, i: f64, count: usize) -> Option<usize> {
         let idx = i.trunc();
-        if idx >= 0.0 && (idx as usize) < count {
+        if idx < 0.0 {
+            self.warn_bare(format!(
+                "Negative children index ({}) not allowed",
+                crate::numfmt::echo(idx)
+            ));
+            None
+        } else if (idx as usize) < count {
             Some(idx as usize)
         } else {
             self.warn_bare(format!(

@@ -1,0 +1,27 @@
+// Operations with unsupported operand types give undef and a warning.
+echo(1 + "a");
+echo("a" + "b");
+echo(true + 1);
+echo(1 - true);
+echo(undef + 1);
+echo(undef * undef);
+echo([1, 2] + 1);
+echo(1 - [1, 2]);
+echo("ab" * 2);
+echo(true * false);
+echo([1] / [1]);
+echo("a" / 2);
+echo(2 % [1]);
+echo([4] % 2);
+echo("x" ^ 2);
+echo([2] ^ 2);
+echo(-"a");
+echo(-true);
+echo(-undef);
+echo(!undef, !"", !"a", ![], ![0], !0, !1);
+r = [0:3];
+echo(r + 1);
+echo(r * 2);
+f = function(x) x;
+echo(f + 1);
+cube(1);

@@ -1,0 +1,22 @@
+// search() in its forms.
+echo(search("a", "abcabc"));
+echo(search("a", "abcabc", 0));
+echo(search("abc", "abcabc"));
+echo(search("abc", "abcabc", 0));
+echo(search("z", "abc"));
+echo(search(3, [1, 2, 3, 4, 3]));
+echo(search(3, [1, 2, 3, 4, 3], 0));
+echo(search([1, 3], [1, 2, 3, 4, 3]));
+echo(search([1, 3], [1, 2, 3, 4, 3], 0));
+data = [["a", 1], ["b", 2], ["c", 3], ["a", 4]];
+echo(search("a", data));
+echo(search("a", data, 0));
+echo(search(["a", "c"], data, 0));
+echo(search(2, data, 1, 1));
+echo(search([[2]], data, 1, 1));
+echo(search("b", data, 1, 0));
+echo(search("abc", data, 1));
+echo(search([], [1, 2]));
+echo(search("x", []));
+echo(search(5, [[5, 1], [6, 2], [5, 3]], 2));
+cube(search("c", "abc")[0] + 1);

@@ -1,0 +1,20 @@
+// color() with vectors, names, hex strings and alpha.
+color([1, 0, 0]) cube(1);
+color([0, 1, 0, 0.5]) cube(1);
+color([0.2, 0.4]) cube(1);
+color("red") cube(1);
+color("Green") cube(1);
+color("lightsteelblue") cube(1);
+color("blue", 0.25) cube(1);
+color("#ff8000") cube(1);
+color("#f80") cube(1);
+color("#ff800080") cube(1);
+color("#f808") cube(1);
+color("nosuchcolor") cube(1);
+color() cube(1);
+color(c = [0.1, 0.2, 0.3], alpha = 0.4) cube(1);
+color([2, -1, 0.5]) cube(1);
+color("transparent") cube(1);
+color(alpha = 0.5) cube(1);
+color(5) cube(1);
+color([0, 0, 1]) color("yellow") cube(1);

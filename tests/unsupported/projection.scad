@@ -1,0 +1,2 @@
+// projection() is outside the csgkit subset.
+projection(cut = true) sphere(3);

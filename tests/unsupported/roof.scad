@@ -1,0 +1,2 @@
+// roof() is outside the csgkit subset (experimental in OpenSCAD).
+roof(method = "straight") square(5);

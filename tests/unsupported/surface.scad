@@ -1,0 +1,2 @@
+// surface() is outside the csgkit subset.
+surface(file = "data/height.dat", center = true);
