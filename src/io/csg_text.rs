@@ -153,12 +153,15 @@ fn write_node(out: &mut String, node: &Node, dialect: CsgDialect) {
             faces,
             convexity,
         } => {
-            let pts: Vec<String> = points.iter().map(|p| vector(p, point_fmt)).collect();
+            let (pts, faces) = if old && points.is_empty() && faces.is_empty() {
+                // 2021.01 printed the arguments as given: `polyhedron()` shows undef.
+                ("undef".to_string(), "undef".to_string())
+            } else {
+                (point_list(points, point_fmt), indices(faces))
+            };
             write!(
                 out,
-                "polyhedron(points = [{}], faces = {}, convexity = {})",
-                pts.join(", "),
-                indices(faces),
+                "polyhedron(points = {pts}, faces = {faces}, convexity = {})",
                 num(*convexity)
             )
         }
@@ -176,7 +179,11 @@ fn write_node(out: &mut String, node: &Node, dialect: CsgDialect) {
             paths,
             convexity,
         } => {
-            let pts: Vec<String> = points.iter().map(|p| vector(p, point_fmt)).collect();
+            let pts = if old && points.is_empty() && paths.is_none() {
+                "undef".to_string()
+            } else {
+                point_list(points, point_fmt)
+            };
             let paths = match paths {
                 // HEAD prints an empty path list as undef; 2021.01 printed the value given.
                 Some(p) if old || !p.is_empty() => indices(p),
@@ -184,8 +191,7 @@ fn write_node(out: &mut String, node: &Node, dialect: CsgDialect) {
             };
             write!(
                 out,
-                "polygon(points = [{}], paths = {paths}, convexity = {})",
-                pts.join(", "),
+                "polygon(points = {pts}, paths = {paths}, convexity = {})",
                 num(*convexity)
             )
         }
@@ -269,3 +275,8 @@ fn rotate_extrude(re: &RotateExtrude, old: bool) -> String {
 
 #[cfg(test)]
 mod tests;
+
+fn point_list<const N: usize>(points: &[[f64; N]], fmt: fn(f64) -> String) -> String {
+    let pts: Vec<String> = points.iter().map(|p| vector(p, fmt)).collect();
+    format!("[{}]", pts.join(", "))
+}

@@ -129,7 +129,7 @@ fn write_number(f: &mut fmt::Formatter<'_>, n: f64) -> fmt::Result {
     if n.is_sign_negative() && !n.is_nan() {
         f.write_char('-')?;
     }
-    f.write_str(&echo_number(n.abs()))
+    f.write_str(&crate::numfmt::echo(n.abs()))
 }
 
 /// A string literal in double quotes, with OpenSCAD's escapes.
@@ -201,119 +201,47 @@ impl fmt::Display for FunctionLitDisplay<'_> {
     }
 }
 
-/// OpenSCAD's `echo` number format: 6 significant digits (ties away from zero), trailing
-/// zeros trimmed, fixed notation for decimal exponents in [-5, 5], otherwise `1e+6` style.
-fn echo_number(n: f64) -> String {
-    if n.is_nan() {
-        return "nan".into();
-    }
-    if n.is_infinite() {
-        return if n > 0.0 { "inf" } else { "-inf" }.into();
-    }
-    if n == 0.0 {
-        return "0".into();
-    }
-    let neg = n < 0.0;
-    let a = n.abs();
-    let (mut digits, mut exp) = sci_digits(a, 5);
-    let (d7, e7) = sci_digits(a, 6);
-    if d7 % 10 == 5 && is_exact_decimal(a, d7, e7 - 6) {
-        // An exact tie: round half up (Rust's formatting rounds half to even).
-        digits = d7 / 10 + 1;
-        exp = e7;
-        if digits == 1_000_000 {
-            digits = 100_000;
-            exp += 1;
-        }
-    }
-    let mut s = String::new();
-    if neg {
-        s.push('-');
-    }
-    let text = digits.to_string();
-    let text = text.trim_end_matches('0');
-    if (-5..=5).contains(&exp) {
-        if exp >= 0 {
-            let int_len = exp as usize + 1;
-            if text.len() <= int_len {
-                s.push_str(text);
-                s.extend(std::iter::repeat_n('0', int_len - text.len()));
-            } else {
-                s.push_str(&text[..int_len]);
-                s.push('.');
-                s.push_str(&text[int_len..]);
-            }
-        } else {
-            s.push_str("0.");
-            s.extend(std::iter::repeat_n('0', (-exp - 1) as usize));
-            s.push_str(text);
-        }
-    } else {
-        s.push_str(&text[..1]);
-        if text.len() > 1 {
-            s.push('.');
-            s.push_str(&text[1..]);
-        }
-        let _ = write!(s, "e{}{}", if exp < 0 { '-' } else { '+' }, exp.abs());
-    }
-    s
-}
-
-/// The `prec + 1` significant digits of `a > 0` as an integer, and the decimal exponent.
-fn sci_digits(a: f64, prec: usize) -> (u64, i32) {
-    let s = format!("{a:.prec$e}");
-    let (mant, exp) = s.split_once('e').unwrap_or((&s, "0"));
-    let digits: String = mant.chars().filter(char::is_ascii_digit).collect();
-    (digits.parse().unwrap_or(0), exp.parse().unwrap_or(0))
-}
-
-/// Whether `a == d × 10^q` exactly.
-fn is_exact_decimal(a: f64, d: u64, q: i32) -> bool {
-    if q >= 0 {
-        let Some(p) = 10u128.checked_pow(q as u32) else { return false };
-        let Some(v) = (d as u128).checked_mul(p) else { return false };
-        a.fract() == 0.0 && a < 1e38 && a as u128 == v
-    } else {
-        let k = (-q) as u32;
-        let Some(p5) = 5u64.checked_pow(k) else { return false };
-        if d % p5 != 0 || k > 1000 {
-            return false;
-        }
-        a * 2f64.powi(k as i32) == (d / p5) as f64
-    }
-}
-
 #[cfg(test)]
 mod tests {
-    use super::echo_number;
+    use crate::lang::parser::parse_text;
 
+    fn printed(src: &str) -> String {
+        let (_, out) = parse_text("t.scad", &format!("x = {src};"));
+        out.program.scope.assignments[0].value.to_string()
+    }
+
+    // Each expected text is what OpenSCAD 2021.01 prints for `echo(function(x) SRC)`.
     #[test]
-    fn numbers_print_as_echo_does() {
+    fn prints_as_openscad_2021() {
         let cases = [
-            (1234565.0, "1.23457e+6"),
-            (1234575.0, "1.23458e+6"),
-            (0.1234565, "0.123456"),
-            (999999.5, "1e+6"),
-            (99999.95, "99999.9"),
-            (0.000012345, "0.000012345"),
-            (1e-5, "0.00001"),
-            (123456.5, "123457"),
-            (5e-324, "4.94066e-324"),
-            (f64::MAX, "1.79769e+308"),
-            (0.30000000000000004, "0.3"),
-            (100.0, "100"),
-            (1e5, "100000"),
-            (1e6, "1e+6"),
-            (1.1e-6, "1.1e-6"),
-            (1.5e10, "1.5e+10"),
-            (1e21, "1e+21"),
-            (1e-21, "1e-21"),
-            (123456789.0, "1.23457e+8"),
-            (-2.5, "-2.5"),
-            (3.0, "3"),
+            ("x*x", "(x * x)"),
+            ("-2^2 + 1.5e10 + 0.1 + 1e-7 + 123456789 + 1/3", "(((((-(2 ^ 2) + 1.5e+10) + 0.1) + 1e-7) + 1.23457e+8) + (1 / 3))"),
+            ("[0:1:2]", "[0 : 1 : 2]"),
+            ("[for(i=[0:3]) i, each x, if(x) 1 else 2, let(a=1) a]", "[for(i = [0 : 3]) (i), each (x), if(x) (1) else (2), let(a = 1) a]"),
+            ("[for(i=0, j=1; i<3; i=i+1, j=j+1) [i,j]]", "[for(i = 0, j = 1;(i < 3);i = (i + 1), j = (j + 1)) [i, j]]"),
+            ("echo(\"a\\n\\t\\\"\\\\\", x) x", "echo(\"a\\n\\t\\\"\\\\\", x) x"),
+            ("!x && -x || +x", "((!x && -x) || x)"),
+            ("f(1)(2)[3].y", "(f(1))(2)[3].y"),
+            ("function(x=1, y) x", "function(x = 1, y) x"),
+            ("x%2/3 != 4 == 5 <= 6", "((((x % 2) / 3) != 4) == (5 <= 6))"),
+            ("\"a\\rb\\x01c\\x7f d'e\"", "\"a\\rb\u{1}c\u{7f} d'e\""),
+            ("[let(a = 1) for(i = a) i]", "[let(a = 1) (for(i = a) (i))]"),
+            ("[if (x) for(i=x) i else each x]", "[if(x) (for(i = x) (i)) else (each (x))]"),
+            ("[for(i=x, j=i) [i, j]]", "[for(i = x) (for(j = i) ([i, j]))]"),
+            ("[for() each [1,2]]", "[each ([1, 2])]"),
+            ("a ? b ? 1 : 2 : c ? 3 : 4", "(a ? (b ? 1 : 2) : (c ? 3 : 4))"),
+            ("0.000011 + 1e-5 + 1234567", "((0.000011 + 0.00001) + 1.23457e+6)"),
+            ("[-1, +1, - (1), -0, - -5]", "[-1, 1, -1, -0, --5]"),
+            ("(1)(2) + undef(1)", "((1)(2) + (undef)(1))"),
+            ("(-x)[0] + (-x)^2", "(-x[0] + (-x ^ 2))"),
+            ("let() 1", "let() 1"),
+            ("assert(a, b) echo(c) 1", "assert(a, b) echo(c) 1"),
+            ("x.x.y", "x.x.y"),
+            ("1 - -2", "(1 - -2)"),
+            ("3.0", "3"),
         ];
-        for (n, want) in cases {
-            assert_eq!(echo_number(n), want, "{n}");
+        for (src, want) in cases {
+            assert_eq!(printed(src), want, "for {src}");
         }
     }
 }

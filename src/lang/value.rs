@@ -118,9 +118,14 @@ impl RangeValue {
         self.len() == 0
     }
 
-    /// The `i`-th value, `begin + i * step` (computed, not accumulated).
+    /// The `i`-th value, `begin + i * step` (computed, not accumulated); the first is
+    /// `begin` itself (so `[0 : inf : 1]` gives 0, not NaN).
     pub fn nth(&self, i: u64) -> f64 {
-        self.begin + self.step * i as f64
+        if i == 0 {
+            self.begin
+        } else {
+            self.begin + self.step * i as f64
+        }
     }
 
     /// The values, in order.

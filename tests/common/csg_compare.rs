@@ -16,8 +16,8 @@
 //!
 //! Numbers may be `-0`, `1e+06`, `1e-7`, `inf`, `-inf`, `nan` or `-nan`. Two trees are equal when they
 //! have the same node names, modifiers and argument names, and their values are equal, numbers within
-//! [`REL_TOL`] relative plus [`ABS_TOL`] absolute or equal when rounded to the format's 6 significant
-//! digits (NaN equals NaN, `-0` equals `0`). See [`numbers_close`].
+//! [`REL_TOL`] relative plus [`ABS_TOL`] absolute, or at most one unit apart in the format's 6th
+//! significant digit (NaN equals NaN, `-0` equals `0`). See [`numbers_close`].
 
 use std::collections::BTreeSet;
 use std::fmt;
@@ -561,14 +561,19 @@ pub fn parse(text: &str) -> Result<Vec<Node>, ParseError> {
     Parser::new(text)?.nodes_until(None)
 }
 
-/// `x` rounded to 6 significant digits, as the `.csg` format prints it.
-pub fn round6(x: f64) -> f64 {
-    format!("{x:.5e}").parse().unwrap_or(x)
+/// One unit in the 6th significant digit of `x`: the resolution of the `.csg` format.
+pub fn unit6(x: f64) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return 0.0;
+    }
+    10f64.powi(x.abs().log10().floor() as i32 - 5)
 }
 
-/// Whether two numbers are equal: within [`REL_TOL`] relative plus [`ABS_TOL`] absolute, or printing
-/// the same in the `.csg` format's 6 significant digits (the fixtures hold only 6 digits, so a writer
-/// that prints more digits differs from them by up to 5e-6 relative).
+/// Whether two numbers are equal: within [`REL_TOL`] relative plus [`ABS_TOL`] absolute, or at most one
+/// unit apart in the 6th significant digit. The `.csg` format prints only 6 significant digits, so two
+/// correct writers can differ by that much: one that prints more digits, or one that rounds a tie the
+/// other way (OpenSCAD 2021.01 prints `multmatrix` entries with its echo formatter, which rounds
+/// 100.0625 to `100.063`, and other arguments with C++ iostreams, which give `100.062`).
 pub fn numbers_close(a: f64, b: f64) -> bool {
     if a.is_nan() || b.is_nan() {
         return a.is_nan() && b.is_nan();
@@ -576,7 +581,9 @@ pub fn numbers_close(a: f64, b: f64) -> bool {
     if a.is_infinite() || b.is_infinite() {
         return a == b;
     }
-    (a - b).abs() <= ABS_TOL + REL_TOL * a.abs().max(b.abs()) || round6(a) == round6(b)
+    let diff = (a - b).abs();
+    let big = a.abs().max(b.abs());
+    diff <= ABS_TOL + REL_TOL * big || diff <= ABS_TOL + unit6(big) * (1.0 + 1e-9)
 }
 
 /// Whether two values are equal (numbers within tolerance, recursively).
@@ -850,16 +857,20 @@ group();
         let err = compare_trees(&parse(SAMPLE).unwrap(), &parse(&changed).unwrap()).unwrap_err();
         assert_eq!(err.path, "/group[0]/multmatrix[0]");
         assert!(err.message.contains("argument `#0`"), "{}", err.message);
-        let changed = SAMPLE.replace("r = 1e+06", "r = 1.00001e+06");
+        let changed = SAMPLE.replace("r = 1e+06", "r = 1.00002e+06");
         let err = compare_trees(&parse(SAMPLE).unwrap(), &parse(&changed).unwrap()).unwrap_err();
         assert_eq!(err.path, "/group[0]/sphere[1]");
         assert!(err.message.contains("argument `r`"), "{}", err.message);
-        assert!(!numbers_close(1.0, 1.00001));
-        assert!(!numbers_close(1.5, 1.500006));
         assert!(numbers_close(1.0, 1.0 + 5e-7));
-        // The fixture's 6 digits against a writer that prints them all.
+        assert!(!numbers_close(1.0, 1.00002));
+        assert!(!numbers_close(1.5, 1.50002));
+        assert!(!numbers_close(0.0, 1e-9));
+        // The fixture's 6 digits against a writer that prints them all, or rounds a tie the other way.
         assert!(numbers_close(1.23457e8, 123456789.0));
-        assert!(numbers_close(0.707107, std::f64::consts::FRAC_1_SQRT_2));
+        assert!(numbers_close(0.866025, 3f64.sqrt() / 2.0));
+        assert!(numbers_close(100.063, 100.062));
+        assert!(numbers_close(1e-7, 1.00001e-7));
+        assert!(!numbers_close(1e-7, 1.00003e-7));
         assert!(!numbers_close(1.23457e8, 123450000.0));
         assert!(!numbers_close(f64::NAN, 0.0));
         assert!(!numbers_close(f64::INFINITY, 1e308));

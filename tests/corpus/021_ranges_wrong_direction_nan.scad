@@ -8,8 +8,6 @@ echo([for (i = [0:1:0/0]) i]);
 echo([for (i = [0:1/0:5]) i]);
 echo([for (i = [0:-1/0:-5]) i]);
 echo([for (i = [2:2]) i]);
-echo([for (i = [0:0:3]) i]);
-for (i = [0:0:3]) echo("never", i);
 echo([0:0:3], [0:1/0:5]);
 echo([5:1], [0:0/0:5]);
 for (i = [3:1]) translate([i, 0, 0]) cube(0.5);

@@ -21,8 +21,8 @@ pub(super) trait BoolNode: Sized {
     type Bb: Copy;
     fn make_id(i: usize) -> Self::Id;
     fn index(id: Self::Id) -> usize;
-    /// The children if this node is an `op` node.
-    fn children_if(&self, op: Op) -> Option<&[Self::Id]>;
+    /// Moves the children out if this node is an `op` node (it is garbage afterwards).
+    fn take_children_if(&mut self, op: Op) -> Option<Vec<Self::Id>>;
     fn bbox(&self) -> Self::Bb;
     fn make(op: Op, children: Vec<Self::Id>, bbox: Self::Bb, span: Span) -> Self;
     fn union(a: &Self::Bb, b: &Self::Bb) -> Self::Bb;
@@ -41,11 +41,11 @@ macro_rules! bool_node {
             fn index(id: $id) -> usize {
                 id.0 as usize
             }
-            fn children_if(&self, op: Op) -> Option<&[$id]> {
-                match (&self.kind, op) {
+            fn take_children_if(&mut self, op: Op) -> Option<Vec<$id>> {
+                match (&mut self.kind, op) {
                     ($kind::Union(c), Op::Union)
                     | ($kind::Intersection(c), Op::Intersection)
-                    | ($kind::Difference(c), Op::Difference) => Some(c),
+                    | ($kind::Difference(c), Op::Difference) => Some(std::mem::take(c)),
                     _ => None,
                 }
             }
@@ -91,10 +91,13 @@ pub(super) fn build<N: BoolNode>(
     fn bbox_of<N: BoolNode>(arena: &[N], id: N::Id) -> N::Bb {
         arena[N::index(id)].bbox()
     }
-    /// Pushes `id`, or its children if it is an `as_op` node.
-    fn splice<N: BoolNode>(arena: &[N], id: N::Id, as_op: Op, out: &mut Vec<N::Id>) {
-        match arena[N::index(id)].children_if(as_op) {
-            Some(c) => out.extend_from_slice(c),
+    /// Pushes `id`, or its children if it is an `as_op` node. Each id is used by one parent
+    /// only, so a spliced node is garbage: its children are moved, not copied (a chain of
+    /// nested unions costs linear memory).
+    fn splice<N: BoolNode>(arena: &mut [N], id: N::Id, as_op: Op, out: &mut Vec<N::Id>) {
+        match arena[N::index(id)].take_children_if(as_op) {
+            Some(c) if out.is_empty() => *out = c,
+            Some(c) => out.extend(c),
             None => out.push(id),
         }
     }
@@ -120,19 +123,16 @@ pub(super) fn build<N: BoolNode>(
         }
         Op::Difference => {
             let fb = bbox_of(arena, first);
-            splice(arena, first, Op::Difference, &mut children);
             let mut rest = Vec::new();
             for &id in &ids[1..] {
                 splice(arena, id, Op::Union, &mut rest);
             }
-            let before = children.len();
-            children.extend(
-                rest.into_iter()
-                    .filter(|&id| N::has_interior(&N::overlap(&fb, &bbox_of(arena, id)))),
-            );
-            if children.len() == before {
+            rest.retain(|&id| N::has_interior(&N::overlap(&fb, &bbox_of(arena, id))));
+            if rest.is_empty() {
                 return Some(first);
             }
+            splice(arena, first, Op::Difference, &mut children);
+            children.extend(rest);
             fb
         }
     };

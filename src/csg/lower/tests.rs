@@ -677,3 +677,23 @@ fn deep_trees_do_not_overflow() {
     // Dropping a 50,000-deep tree recurses; leak it instead.
     std::mem::forget(tree);
 }
+
+#[test]
+fn long_union_chains_flatten_in_linear_memory() {
+    // union { s0, union { s1, union { s2, ... } } }, as a recursive module builds it.
+    let s = |x: f64| xf(translate([x, 0.0, 0.0]), vec![sphere(1.0)]);
+    let mut n = s(0.0);
+    for i in 1..10_000 {
+        n = op(NodeKind::Union, vec![s(i as f64), n]);
+    }
+    let tree = Tree { roots: vec![n] };
+    let t = lower(&tree).unwrap();
+    assert_eq!(t.leaves.len(), 10_000);
+    assert_eq!(t.nodes.len(), 10_001);
+    assert_eq!(t.children(t.solid_root().unwrap()).len(), 10_000);
+    assert_eq!(
+        t.leaves[0].world_from_local.translation.x, 9_999.0,
+        "source order is kept"
+    );
+    std::mem::forget(tree);
+}

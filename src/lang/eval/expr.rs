@@ -204,7 +204,11 @@ impl Evaluator<'_> {
             ExprKind::Binary(op, a, b) => {
                 let a = self.eval(a, env)?;
                 let b = self.eval(b, env)?;
-                let (v, warning) = value::binary(*op, &a, &b);
+                let mut unlocated = Vec::new();
+                let (v, warning) = value::binary_ex(*op, &a, &b, &mut unlocated);
+                for w in unlocated {
+                    self.warn_bare(w);
+                }
                 self.warn_opt(warning, e.span);
                 v
             }

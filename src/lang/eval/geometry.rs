@@ -95,6 +95,11 @@ fn num(v: Option<&Value>) -> Option<f64> {
     }
 }
 
+/// Convexity is an integer in OpenSCAD (a fraction is truncated).
+fn convexity(v: Option<&Value>, default: f64) -> f64 {
+    finite(v).map(f64::trunc).unwrap_or(default)
+}
+
 fn bool_arg(v: Option<&Value>) -> Option<bool> {
     match v {
         Some(Value::Bool(b)) => Some(*b),
@@ -218,14 +223,21 @@ impl Evaluator<'_> {
             }
             "cylinder" => self.cylinder(a, span),
             "polyhedron" => {
-                let mut faces = index_lists(pick(a, "faces", 1))
-                    .or_else(|| index_lists(pick(a, "triangles", usize::MAX)))
-                    .unwrap_or_default();
+                let triangles = index_lists(pick(a, "triangles", usize::MAX));
+                if triangles.is_some() {
+                    self.message(super::Message::Diagnostic(
+                        crate::lang::diag::Diagnostic::deprecated(
+                            "polyhedron(triangles=[]) will be removed in future releases. Use polyhedron(faces=[]) instead.",
+                            None,
+                        ),
+                    ));
+                }
+                let mut faces = index_lists(pick(a, "faces", 1)).or(triangles).unwrap_or_default();
                 faces.retain(|f| f.len() >= 3);
                 NodeKind::Polyhedron {
                     points: points::<3>(pick(a, "points", 0)),
                     faces,
-                    convexity: num(pick(a, "convexity", 2)).unwrap_or(1.0).max(1.0),
+                    convexity: convexity(pick(a, "convexity", 2), 1.0).max(1.0),
                 }
             }
             "square" => {
@@ -260,7 +272,7 @@ impl Evaluator<'_> {
             "polygon" => NodeKind::Polygon {
                 points: points::<2>(pick(a, "points", 0)),
                 paths: index_lists(pick(a, "paths", 1)),
-                convexity: num(pick(a, "convexity", 2)).unwrap_or(1.0).max(1.0),
+                convexity: convexity(pick(a, "convexity", 2), 1.0).max(1.0),
             },
             "linear_extrude" => self.linear_extrude(a, span),
             "rotate_extrude" => {
@@ -274,7 +286,7 @@ impl Evaluator<'_> {
                 NodeKind::RotateExtrude(RotateExtrude {
                     angle,
                     start,
-                    convexity: num(pick(a, "convexity", usize::MAX)).unwrap_or(2.0).max(2.0),
+                    convexity: convexity(pick(a, "convexity", usize::MAX), 2.0),
                     facets: self.facets(span),
                 })
             }
@@ -340,7 +352,7 @@ impl Evaluator<'_> {
             "multmatrix" => NodeKind::Transform(multmatrix(pick(a, "m", 0))),
             "color" => NodeKind::Color(self.color(pick(a, "c", 0), num(pick(a, "alpha", 1)), span)),
             "render" => NodeKind::Render {
-                convexity: num(pick(a, "convexity", 0)).unwrap_or(1.0),
+                convexity: convexity(pick(a, "convexity", 0), 1.0),
             },
             "union" => NodeKind::Union,
             "difference" => NodeKind::Difference,
@@ -430,9 +442,8 @@ impl Evaluator<'_> {
     }
 
     fn linear_extrude(&mut self, a: &[ArgValue], span: Span) -> NodeKind {
-        let height = num(pick(a, "height", 0))
-            .or_else(|| num(pick(a, "h", usize::MAX)))
-            .unwrap_or(100.0);
+        // `h` as an alias of `height` came after 2021.01.
+        let height = num(pick(a, "height", 0)).unwrap_or(100.0).max(0.0);
         let scale = match pick(a, "scale", usize::MAX) {
             Some(Value::Number(s)) => [*s; 2],
             v => vec_n::<2>(v).unwrap_or([1.0; 2]),
@@ -442,9 +453,9 @@ impl Evaluator<'_> {
             height,
             center: bool_arg(pick(a, "center", usize::MAX)).unwrap_or(false),
             twist: num(pick(a, "twist", usize::MAX)).unwrap_or(0.0),
-            slices: num(pick(a, "slices", usize::MAX)),
+            slices: num(pick(a, "slices", usize::MAX)).map(f64::trunc),
             scale,
-            convexity: num(pick(a, "convexity", usize::MAX)).unwrap_or(1.0),
+            convexity: convexity(pick(a, "convexity", usize::MAX), 1.0).max(1.0),
             facets: self.facets(span),
         })
     }
@@ -521,10 +532,13 @@ fn angle_axis(angle: f64, axis: [f64; 3]) -> Matrix4 {
     ])
 }
 
+/// A rotation as a 4×4 matrix; `-0` entries become `0`, as OpenSCAD's matrices have them.
 fn from3(r: [[f64; 3]; 3]) -> Matrix4 {
     let mut m = IDENTITY;
     for i in 0..3 {
-        m[i][..3].copy_from_slice(&r[i]);
+        for j in 0..3 {
+            m[i][j] = r[i][j] + 0.0;
+        }
     }
     m
 }

@@ -393,9 +393,12 @@ impl Evaluator<'_> {
         span: Span,
     ) -> EvalResult<Node> {
         let argv = self.eval_args(args, env)?;
-        // `$` arguments are dynamic for this module and everything beneath it.
+        // `$` arguments are dynamic for this module and everything beneath it, except
+        // under the booleans and `group`, which OpenSCAD 2021.01 instantiates in the
+        // caller's context.
         let frame = Rc::new(Frame::child(env));
-        for a in &argv {
+        let propagates = !matches!(name, "union" | "difference" | "intersection" | "group");
+        for a in argv.iter().filter(|_| propagates) {
             if let Some(n) = a.name.as_ref().filter(|n| n.starts_with('$')) {
                 frame.set(n, a.value.clone());
             }

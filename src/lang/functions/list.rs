@@ -178,7 +178,7 @@ fn search_str_in_vector(cx: &mut Call, s: &str, table: &[Value], m: &Matches, co
             let Some(cell) = entry.items().get(col) else {
                 cx.warn(format!(
                     "Invalid entry in search vector at index {j}, required number of values in the entry: {}. Invalid entry: {}",
-                    col + 1,
+                    (col as u32).wrapping_add(1),
                     entry.to_echo_string()
                 ));
                 return Value::vector(Vec::new());

@@ -86,6 +86,26 @@ fn trig_is_exact_at_special_angles() {
     assert_eq!(atan2_degrees(1.0, 0.0), 90.0);
     assert_eq!(asin_degrees(1.0), 90.0);
     assert!(acos_degrees(2.0).is_nan());
+    // From `openscad` 2021.01 (echo): large angles, signs, the other quadrants.
+    let e = |x: f64| crate::numfmt::echo(x);
+    assert_eq!(e(sin_degrees(1e18)), "-0.788011");
+    assert_eq!(e(cos_degrees(-1e18)), "-0.615661");
+    assert_eq!(e(tan_degrees(1e18)), "-0.292886");
+    assert_eq!(tan_degrees(-45.0), -1.0);
+    assert_eq!(tan_degrees(135.0), -1.0);
+    assert_eq!(tan_degrees(-135.0), 1.0);
+    assert_eq!(tan_degrees(450.0), f64::INFINITY);
+    assert_eq!(tan_degrees(-270.0), f64::INFINITY);
+    assert_eq!(sin_degrees(540.0), 0.0);
+    assert_eq!(cos_degrees(-180.0), -1.0);
+    assert_eq!(atan2_degrees(0.0, -1.0), 180.0);
+    assert_eq!(atan2_degrees(-0.0, -1.0), -180.0);
+    assert_eq!(atan2_degrees(0.0, 0.0), 0.0);
+    assert_eq!(atan_degrees(f64::INFINITY), 90.0);
+    assert_eq!(asin_degrees(-1.0), -90.0);
+    assert_eq!(acos_degrees(-1.0), 180.0);
+    assert_eq!(asin_degrees(std::f64::consts::FRAC_1_SQRT_2), 45.0);
+    assert_ne!(acos_degrees(0.500_000_000_000_000_1), 60.0);
 }
 
 /// Exact results of 2021.01 at ordinary angles (`echo(sin(a) == <value>)` printed true).
@@ -413,6 +433,13 @@ fn lookup_interpolates_and_clamps() {
         nums(&[3.0, 30.0]),
     ]);
     assert_eq!(echo("lookup", &[n(2.0), skips]), "20");
+    let wide_first = v(vec![nums(&[1.0, 2.0, 3.0]), nums(&[4.0, 5.0])]);
+    assert_eq!(echo("lookup", &[n(5.0), wide_first]), "undef");
+    let wide_later = v(vec![nums(&[4.0, 5.0]), nums(&[1.0, 2.0, 3.0])]);
+    assert_eq!(echo("lookup", &[n(5.0), wide_later]), "5");
+    let one = v(vec![nums(&[1.0, 2.0])]);
+    let inf = "lookup(inf, ...) first argument is not a number";
+    warns("lookup", &[n(f64::INFINITY), one], inf);
     warns(
         "lookup",
         &[n(1.0)],
@@ -507,6 +534,21 @@ fn search_forms() {
         [
             "Invalid entry in search vector at index 0, required number of values in the entry: 1. Invalid entry: \"abc\""
         ]
+    );
+    let (_, w) = run(
+        "search",
+        &[s("a"), v(vec![v(vec![s("a")])]), n(1.0), n(-1.0)],
+    );
+    assert_eq!(
+        w,
+        [
+            "Invalid entry in search vector at index 0, required number of values in the entry: 0. Invalid entry: [\"a\"]"
+        ]
+    );
+    assert_eq!(echo("search", &[s("a"), s("aaa"), n(-1.0)]), "[[0, 1, 2]]");
+    assert_eq!(
+        echo("search", &[n(1.0), nums(&[1.0, 1.0, 1.0]), n(-1.0)]),
+        "[0, 1, 2]"
     );
     let first_chars = v(vec![nums(&[1.0]), v(vec![s("a"), n(2.0)])]);
     assert_eq!(echo("search", &[s("a"), first_chars]), "[1]");

@@ -290,8 +290,9 @@ impl Parser<'_, '_> {
             return Ok(());
         }
         let t = self.tok();
-        let assume = t.newline_before && starts_statement(&t.kind);
-        let help = assume.then(|| "add `;` at the end of the previous line".to_string());
+        let at_end = matches!(t.kind, T::Eof | T::RBrace);
+        let assume = at_end || (t.newline_before && starts_statement(&t.kind));
+        let help = (assume && !at_end).then(|| "add `;` at the end of the previous line".to_string());
         let f = self.fail_help("expected `;`", help);
         if assume && !self.aborted { Ok(()) } else { Err(f) }
     }

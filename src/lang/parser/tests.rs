@@ -336,7 +336,7 @@ fn syntax_errors_point_at_the_token_and_say_what_was_expected() {
         ("x = [1 2];", "expected `,` or `]`"),
         ("x = f(1 2);", "expected `,` or `)`"),
         ("x = a ? b;", "expected `:`"),
-        ("x = a.1;", "expected a member name after `.`"),
+        ("x = a.(1);", "expected a member name after `.`"),
         ("cube(1)", "expected `;` or a child statement"),
         ("1;", "expected a statement"),
         ("module (a) {}", "expected a module name"),

@@ -484,6 +484,8 @@ fn range_counts() {
     );
     assert_eq!(tenth.nth(3), 0.0 + 3.0 * 0.1);
     assert!(RangeValue::new(2.0, 1.0, 0.0).is_empty());
+    let once = RangeValue::new(0.0, f64::INFINITY, 1.0);
+    assert_eq!(once.iter().collect::<Vec<_>>(), [0.0]);
 }
 
 #[test]

@@ -70,9 +70,9 @@ fn include_splices_tokens_anywhere() {
     // Spans point into the included file.
     let a = &scope.assignments[0];
     let (name, line, col) = sources.locate(a.span);
-    assert_eq!((name, line, col), ("defaults.scad", 1, 1));
+    assert_eq!((name, line, col), ("lib/defaults.scad", 1, 1));
     let InstantiationKind::Call { name_span, .. } = &body.instantiations[0].kind else { panic!() };
-    assert_eq!(sources.locate(*name_span).0, "stmts.scad");
+    assert_eq!(sources.locate(*name_span).0, "lib/stmts.scad");
 }
 
 #[test]
@@ -170,7 +170,7 @@ fn used_libraries_are_parsed_once_and_cached() {
     let (program, diags, sources) = parse_file(&main, vec![]);
     assert_eq!(
         lines(&diags, &sources),
-        ["WARNING: q was assigned on line 3 of \"lib/a.scad\" but was overwritten in file a.scad, line 4"]
+        ["WARNING: q was assigned on line 3 of \"lib/a.scad\" but was overwritten in file lib/a.scad, line 4"]
     );
     assert_eq!(program.uses.len(), 2);
     let (a, b) = (&program.uses[0], &program.uses[1]);

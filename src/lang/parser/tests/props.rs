@@ -13,14 +13,15 @@ use std::rc::Rc;
 /// `function`) are never operands, a power's base is never negative, numbers have no members.
 struct Gen(u64);
 
-#[derive(Clone, Copy, PartialEq)]
-enum Pos {
-    Any,
-    /// An operand of an operator, a ternary condition or a postfix base.
-    Operand,
-    PowBase,
-    MemberBase,
-}
+/// Where an expression goes, as flags: what its printed form must not look like.
+type Pos = u8;
+const ANY: Pos = 0;
+/// An operand of an operator, a ternary condition or a postfix base: no prefix forms.
+const OPERAND: Pos = 1;
+/// Must not print with a leading `-`/`!`/`~` (a power's base: `(-x ^ 2)` reparses as `-(x ^ 2)`).
+const NO_PREFIX: Pos = 2;
+/// Must not be a number (a member's base: `1.b` lexes as `1.` `b`).
+const NO_NUMBER: Pos = 4;
 
 const NAMES: [&str; 6] = ["a", "b", "x", "$fn", "f", "len"];
 
@@ -51,10 +52,10 @@ impl Gen {
         let k = match self.below(6) {
             0 => ExprKind::Undef,
             1 => ExprKind::Bool(self.below(2) == 0),
-            2 if pos != Pos::MemberBase => {
+            2 if pos & NO_NUMBER == 0 => {
                 let choices = [0.0, 1.0, 2.5, 1e-7, 123456789.0, 1e300, 0.1, 42.0];
                 let n = choices[self.below(choices.len() as u64) as usize];
-                let neg = self.below(3) == 0 && pos == Pos::Any;
+                let neg = self.below(3) == 0 && pos & NO_PREFIX == 0;
                 ExprKind::Number(if neg { -n } else { n })
             }
             3 => {
@@ -71,7 +72,7 @@ impl Gen {
         (0..self.below(3))
             .map(|_| Argument {
                 name: (self.below(2) == 0).then(|| self.name()),
-                value: self.expr(depth, Pos::Any),
+                value: self.expr(depth, ANY),
                 span: Span::default(),
             })
             .collect()
@@ -81,7 +82,7 @@ impl Gen {
         (0..min + self.below(2))
             .map(|_| Argument {
                 name: Some(self.name()),
-                value: self.expr(depth, Pos::Any),
+                value: self.expr(depth, ANY),
                 span: Span::default(),
             })
             .collect()
@@ -94,9 +95,10 @@ impl Gen {
         let d = depth - 1;
         let b = |e: Expr| Box::new(e);
         let kind = match self.below(14) {
-            0 if pos != Pos::PowBase => {
+            0 if pos & NO_PREFIX == 0 => {
                 let op = [UnaryOp::Neg, UnaryOp::Not, UnaryOp::BitNot][self.below(3) as usize];
-                ExprKind::Unary(op, b(self.expr(d, Pos::Operand)))
+                // The operand prints right after the operator: `-1.b` lexes as `-` `1.` `b`.
+                ExprKind::Unary(op, b(self.expr(d, OPERAND | (pos & NO_NUMBER))))
             }
             1 | 2 => {
                 let ops = [
@@ -115,35 +117,35 @@ impl Gen {
                     BinaryOp::Shl,
                 ];
                 let op = ops[self.below(ops.len() as u64) as usize];
-                ExprKind::Binary(op, b(self.expr(d, Pos::Operand)), b(self.expr(d, Pos::Operand)))
+                ExprKind::Binary(op, b(self.expr(d, OPERAND)), b(self.expr(d, OPERAND)))
             }
-            3 => ExprKind::Binary(BinaryOp::Pow, b(self.expr(d, Pos::PowBase)), b(self.expr(d, Pos::Operand))),
-            4 => ExprKind::Ternary(b(self.expr(d, Pos::Operand)), b(self.expr(d, Pos::Any)), b(self.expr(d, Pos::Any))),
+            3 => ExprKind::Binary(BinaryOp::Pow, b(self.expr(d, OPERAND | NO_PREFIX)), b(self.expr(d, OPERAND))),
+            4 => ExprKind::Ternary(b(self.expr(d, OPERAND)), b(self.expr(d, ANY)), b(self.expr(d, ANY))),
             5 => ExprKind::Call {
-                callee: b(self.expr(d, Pos::Any)),
+                callee: b(self.expr(d, ANY)),
                 args: self.args(d),
             },
-            6 => ExprKind::Index(b(self.expr(d, Pos::Operand)), b(self.expr(d, Pos::Any))),
-            7 => ExprKind::Member(b(self.expr(d, Pos::MemberBase)), self.name()),
+            6 => ExprKind::Index(b(self.expr(d, OPERAND | (pos & NO_PREFIX))), b(self.expr(d, ANY))),
+            7 => ExprKind::Member(b(self.expr(d, OPERAND | NO_NUMBER | (pos & NO_PREFIX))), self.name()),
             8 => ExprKind::Range {
-                begin: b(self.expr(d, Pos::Any)),
-                step: (self.below(2) == 0).then(|| b(self.expr(d, Pos::Any))),
-                end: b(self.expr(d, Pos::Any)),
+                begin: b(self.expr(d, ANY)),
+                step: (self.below(2) == 0).then(|| b(self.expr(d, ANY))),
+                end: b(self.expr(d, ANY)),
             },
             9 => ExprKind::Vector((0..self.below(4)).map(|_| self.element(d)).collect()),
-            10 | 11 if pos == Pos::Any => match self.below(4) {
-                0 => ExprKind::Let(self.args(d), b(self.expr(d, Pos::Any))),
-                1 => ExprKind::Assert(self.args(d), (self.below(2) == 0).then(|| b(self.expr(d, Pos::Any)))),
-                2 => ExprKind::Echo(self.args(d), (self.below(2) == 0).then(|| b(self.expr(d, Pos::Any)))),
+            10 | 11 if pos == ANY => match self.below(4) {
+                0 => ExprKind::Let(self.args(d), b(self.expr(d, ANY))),
+                1 => ExprKind::Assert(self.args(d), (self.below(2) == 0).then(|| b(self.expr(d, ANY)))),
+                2 => ExprKind::Echo(self.args(d), (self.below(2) == 0).then(|| b(self.expr(d, ANY)))),
                 _ => {
                     let params = (0..self.below(3))
                         .map(|_| Parameter {
                             name: self.name(),
-                            default: (self.below(2) == 0).then(|| self.expr(d, Pos::Any)),
+                            default: (self.below(2) == 0).then(|| self.expr(d, ANY)),
                             span: Span::default(),
                         })
                         .collect();
-                    let body = self.expr(d, Pos::Any);
+                    let body = self.expr(d, ANY);
                     ExprKind::FunctionLit(Rc::new(FunctionLit { params, body }))
                 }
             },
@@ -155,7 +157,7 @@ impl Gen {
     /// A vector element: an expression or a list-comprehension element.
     fn element(&mut self, depth: u32) -> Expr {
         if depth == 0 || self.below(2) == 0 {
-            return self.expr(depth, Pos::Any);
+            return self.expr(depth, ANY);
         }
         let d = depth - 1;
         let b = |e: Expr| Box::new(e);
@@ -163,13 +165,13 @@ impl Gen {
             0 => ExprKind::LcFor(self.named_args(d, 1), b(self.element(d))),
             1 => ExprKind::LcForC {
                 init: self.named_args(d, 0),
-                cond: b(self.expr(d, Pos::Any)),
+                cond: b(self.expr(d, ANY)),
                 update: self.named_args(d, 0),
                 body: b(self.element(d)),
             },
             2 => ExprKind::LcEach(b(self.element(d))),
             3 => ExprKind::LcIf(
-                b(self.expr(d, Pos::Any)),
+                b(self.expr(d, ANY)),
                 b(self.element(d)),
                 (self.below(2) == 0).then(|| b(self.element(d))),
             ),
@@ -188,7 +190,7 @@ proptest! {
 
     #[test]
     fn printing_then_parsing_prints_the_same(seed in 1u64..u64::MAX) {
-        let e = Gen(seed).expr(5, Pos::Any);
+        let e = Gen(seed).expr(5, ANY);
         let printed = e.to_string();
         let reparsed = expr(&printed).to_string();
         prop_assert_eq!(printed, reparsed);
