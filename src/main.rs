@@ -117,11 +117,9 @@ fn load(path: &Path, quiet: bool, echo_file: Option<&Path>) -> Option<Model> {
             }
         }
     }
-    if let Some(path) = echo_file {
-        if let Err(e) = write_atomic(path, echo_lines.as_bytes()) {
-            eprintln!("error: cannot write {}: {e}", path.display());
-            return None;
-        }
+    if let Some(Err(e)) = echo_file.map(|path| write_atomic(path, echo_lines.as_bytes())) {
+        eprintln!("error: cannot write the echo file: {e}");
+        return None;
     }
     (!model.failed).then_some(model)
 }

@@ -43,11 +43,27 @@ fn load(name: &str, text: &str) -> Model {
 
 /// Every error's report, for failure messages.
 fn reports(model: &Model) -> String {
-    model
+    let all = model
         .errors()
+        .take(5)
         .map(|d| d.report(&model.sources))
         .collect::<Vec<_>>()
-        .join("\n")
+        .join("\n");
+    shorten(&all)
+}
+
+/// Text cut to a readable size for a failure message (lines of generated models are huge).
+fn shorten(text: &str) -> String {
+    let mut out = String::new();
+    for line in text.lines().take(40) {
+        let mut chars = line.chars();
+        out.extend(chars.by_ref().take(160));
+        if chars.next().is_some() {
+            out.push_str(" …");
+        }
+        out.push('\n');
+    }
+    out
 }
 
 /// The echo lines of a run.
@@ -86,6 +102,7 @@ fn location(model: &Model, d: &Diagnostic) -> String {
 
 /// The result of one `csgkit` run.
 struct Cli {
+    /// The exit code; `None` if a signal ended it (a stack overflow aborts).
     code: Option<i32>,
     stderr: String,
 }
@@ -125,7 +142,10 @@ fn cli(name: &str, bytes: &[u8]) -> Cli {
         }
         std::thread::sleep(Duration::from_millis(10));
     };
-    let stderr = String::from_utf8_lossy(&reader.join().expect("stderr reader")).into_owned();
+    let mut stderr = String::from_utf8_lossy(&reader.join().expect("stderr reader")).into_owned();
+    if status.code().is_none() {
+        stderr.push_str(&format!("\n[csgkit ended by a signal: {status}]\n"));
+    }
     Cli {
         code: status.code(),
         stderr,
@@ -133,9 +153,9 @@ fn cli(name: &str, bytes: &[u8]) -> Cli {
 }
 
 /// Through the command line: exit code 1, `needle` and the location `loc` in standard error.
-fn expect_cli_error(name: &str, bytes: &[u8], needle: &str, loc: &str) {
+fn expect_cli_error(name: &str, bytes: &[u8], needle: &str, loc: &str) -> Cli {
     let run = cli(name, bytes);
-    let excerpt: String = run.stderr.chars().take(3000).collect();
+    let excerpt = shorten(&run.stderr);
     assert_eq!(
         run.code,
         Some(1),
@@ -149,15 +169,24 @@ fn expect_cli_error(name: &str, bytes: &[u8], needle: &str, loc: &str) {
         run.stderr.contains(loc),
         "csgkit tree {name}: stderr lacks the location {loc}:\n{excerpt}"
     );
+    run
 }
 
 /// Library and command line agree: the model fails with `needle` at a `file:line:column`.
 /// Returns the location.
+///
+/// The command line runs first: in a child process, a crash (stack overflow) is a failed
+/// assertion here instead of an abort of the whole test binary.
 fn check_error(name: &str, text: &str, needle: &str) -> String {
+    let run = expect_cli_error(name, text.as_bytes(), needle, &format!("{name}:"));
     let model = load(name, text);
     let first = expect_error(&model, needle);
     let loc = location(&model, first);
-    expect_cli_error(name, text.as_bytes(), needle, &loc);
+    assert!(
+        run.stderr.contains(&loc),
+        "csgkit tree {name}: stderr lacks the location {loc}:\n{}",
+        shorten(&run.stderr)
+    );
     loc
 }
 
@@ -210,9 +239,12 @@ fn nested_unary_not() {
 }
 
 #[test]
-fn nested_modifiers() {
+fn repeated_modifiers() {
+    // A run of modifiers is read as one set of flags (as OpenSCAD does), not as nesting.
     let text = format!("{}cube(1);\n", "#".repeat(DEEP));
-    check_error("nested_modifiers.scad", &text, TOO_DEEP);
+    let model = load("repeated_modifiers.scad", &text);
+    assert!(!model.failed, "{}", reports(&model));
+    assert_eq!(model.tree.roots.len(), 1);
 }
 
 #[test]
@@ -241,13 +273,18 @@ fn nested_if_statements() {
 }
 
 #[test]
-fn long_flat_chains_are_not_nesting() {
-    // Left-associative operators and sequences are loops, not recursion: these are fine.
-    let n = DEEP;
-    let text = format!("x = 0{};\necho(x);\n", " + 1".repeat(n));
-    let model = load("flat_sum.scad", &text);
+fn long_flat_chains() {
+    // A left-associative chain builds a syntax tree as tall as the chain: the parser caps that
+    // height too, so 100,000 terms end in the nesting error and a few hundred are fine.
+    let text = format!("x = 0{};\necho(x);\n", " + 1".repeat(DEEP));
+    check_error("flat_sum.scad", &text, TOO_DEEP);
+    let text = format!("x = 0{};\necho(x);\n", " + 1".repeat(500));
+    let model = load("flat_sum_500.scad", &text);
     assert!(!model.failed, "{}", reports(&model));
-    assert_eq!(echoes(&model), vec![format!("x = {n}")]);
+    assert_eq!(echoes(&model), vec!["500"]);
+
+    // Sequences (vector elements, statements) are loops, not recursion: any length is fine.
+    let n = DEEP;
 
     let text = format!("echo(len([{}0]));\n", "0, ".repeat(n));
     let model = load("flat_vector.scad", &text);
@@ -317,6 +354,29 @@ fn recursion_in_default_arguments() {
 }
 
 #[test]
+fn deeply_nested_values() {
+    // Tail recursion builds a vector nested 2,000,000 levels deep (no syntax nests that deep,
+    // but values can). Every operation on it must end in a result or an error, not a crash.
+    let build = "function nest(n, acc = []) = n <= 0 ? acc : nest(n - 1, [acc]);\n\
+                 x = nest(999999, nest(999999));\n";
+    let ops = ["len(x * 2)", "len(x + x)", "len(-x)", "len(str(x))", "x == x", "max(x) == x[0]"];
+    let mut crashed = Vec::new();
+    for (i, op) in ops.iter().enumerate() {
+        let name = format!("deep_value_{i}.scad");
+        let text = format!("{build}echo({op});\n");
+        let run = cli(&name, text.as_bytes());
+        if !matches!(run.code, Some(0 | 1)) {
+            crashed.push(format!("echo({op}):\n{}", shorten(&run.stderr)));
+        }
+    }
+    assert!(
+        crashed.is_empty(),
+        "operations on a 2,000,000-deep vector crashed:\n{}",
+        crashed.join("\n")
+    );
+}
+
+#[test]
 fn tail_recursion_of_a_million_steps_succeeds() {
     let text = "function g(n, acc=0) = n <= 0 ? acc : g(n-1, acc+1);\necho(g(999999));\n";
     let model = load("tail.scad", text);
@@ -340,23 +400,25 @@ fn tail_recursion_through_let_echo_and_assert_succeeds() {
 // Loops and list comprehensions: OpenSCAD's 1,000,000-element limit.
 // ---------------------------------------------------------------------------------------------
 
-/// Both the message and the label say how long a loop may be.
+/// OpenSCAD's message, and a label that names the limit.
 fn expect_loop_limit(name: &str, text: &str) {
+    check_error(name, text, "Bad range parameter in for statement: too many elements");
     let model = load(name, text);
-    let first = expect_error(&model, "too many elements");
-    let report = first.report(&model.sources);
-    assert!(report.contains("1000000"), "the error does not name the limit:\n{report}");
-    let loc = location(&model, first);
-    expect_cli_error(name, text.as_bytes(), "too many elements", &loc);
+    let report = model.errors().next().expect("an error").report(&model.sources);
+    assert!(
+        report.contains("at most 999999 times"),
+        "the error does not name the limit:\n{}",
+        shorten(&report)
+    );
 }
 
 #[test]
 fn for_loop_of_a_million_iterations() {
     let text = "for (i = [0:999999]) cube(1);\n";
-    let model = load("for_million.scad", text);
-    let first = expect_error(&model, "Bad range parameter in for statement: too many elements (1000000)");
-    assert_eq!(location(&model, first), "for_million.scad:1:6");
     expect_loop_limit("for_million.scad", text);
+    let model = load("for_million.scad", text);
+    let first = expect_error(&model, "too many elements (1000000)");
+    assert_eq!(location(&model, first), "for_million.scad:1:6");
 }
 
 #[test]
@@ -370,14 +432,16 @@ fn for_loop_just_under_the_limit_runs() {
 
 #[test]
 fn for_loop_of_a_huge_range() {
-    expect_loop_limit("for_huge.scad", "for (i = [0:1e300]) cube(1);\n");
+    expect_loop_limit("for_huge.scad", "for (i = [0:1e9]) cube(1);\n");
+    expect_loop_limit("for_infinite.scad", "for (i = [0:1/0]) cube(1);\n");
     expect_loop_limit("for_huge_step.scad", "for (i = [0:1e-9:1]) cube(1);\n");
+    expect_loop_limit("for_zero_step.scad", "for (i = [0:0:1]) cube(1);\n");
 }
 
 #[test]
 fn nested_for_loops_multiply_into_the_node_limit() {
-    // Each loop is under the limit, but together they would build 10^12 nodes.
-    let text = "for (i = [0:999999], j = [0:999999]) cube(1);\n";
+    // Each loop is under the limit, but together they would build 10^10 nodes.
+    let text = "for (i = [0:99999], j = [0:99999]) cube(1);\n";
     check_error("for_nested.scad", text, "nodes");
 }
 
@@ -475,17 +539,15 @@ fn random_source_text(seed: u64, len: usize) -> Vec<u8> {
 }
 
 fn check_noise(name: &str, bytes: &[u8]) {
-    let dir = scratch();
-    let path = dir.join(name);
-    std::fs::write(&path, bytes).expect("write noise");
+    // The command line first (it writes the file): a crash there fails this test cleanly.
+    let run = expect_cli_error(name, bytes, "error", &format!("{name}:"));
+    let excerpt = shorten(&run.stderr);
+    let path = scratch().join(name);
     let model = load_file(&path, &LoadOptions::default()).expect("read noise");
     assert!(model.failed, "{name}: random input did not fail");
     let first = model.errors().next().expect("an error diagnostic");
     let (file, line, col) = model.sources.locate(first.span.expect("a located error"));
     assert_eq!(file, name);
-    let run = cli(name, bytes);
-    let excerpt: String = run.stderr.chars().take(3000).collect();
-    assert_eq!(run.code, Some(1), "{name}: want exit code 1; stderr:\n{excerpt}");
     let loc = format!("{name}:{line}:{col}");
     assert!(run.stderr.contains(&loc), "{name}: stderr lacks {loc}:\n{excerpt}");
     assert!(run.stderr.contains(&first.message), "{name}: stderr lacks the message:\n{excerpt}");

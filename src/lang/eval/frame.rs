@@ -104,6 +104,8 @@ impl Frame {
     }
 
     /// The nearest enclosing user-module call, walking the lexical chain.
+    // The lifetime cannot be elided with a `self: &Rc<Self>` receiver.
+    #[allow(clippy::needless_lifetimes)]
     pub fn enclosing_module<'a>(self: &'a Env) -> Option<&'a ModuleCall> {
         let mut frame = Some(self);
         while let Some(f) = frame {
@@ -115,6 +117,7 @@ impl Frame {
         None
     }
 
+    #[allow(clippy::needless_lifetimes)]
     pub fn ancestors<'a>(self: &'a Env) -> impl Iterator<Item = &'a Env> {
         std::iter::successors(Some(self), |f| f.parent.as_ref())
     }

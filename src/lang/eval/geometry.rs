@@ -185,10 +185,8 @@ impl Evaluator<'_> {
     pub(crate) fn geometry_kind(&mut self, name: &str, a: &[ArgValue], span: Span) -> EvalResult<NodeKind> {
         let declared = parameters(name);
         for arg in a {
-            if let Some(n) = arg.name.as_ref().filter(|n| !n.starts_with('$')) {
-                if !declared.contains(&&**n) {
-                    self.warn(format!("variable {n} not specified as parameter"), arg.span);
-                }
+            if let Some(n) = arg.name.as_ref().filter(|n| !n.starts_with('$') && !declared.contains(&&***n)) {
+                self.warn(format!("variable {n} not specified as parameter"), arg.span);
             }
         }
         Ok(match name {
