@@ -90,7 +90,11 @@ fn expect_error<'m>(model: &'m Model, needle: &str) -> &'m Diagnostic {
         "first error is not {needle:?}:\n{}",
         reports(model)
     );
-    assert!(first.span.is_some(), "error without a location:\n{}", reports(model));
+    assert!(
+        first.span.is_some(),
+        "error without a location:\n{}",
+        reports(model)
+    );
     first
 }
 
@@ -260,7 +264,11 @@ fn nested_right_associative_operators() {
 fn nested_let_and_calls() {
     let text = format!("x = {}1;\necho(x);\n", "let(a = 1) ".repeat(DEEP));
     check_error("nested_let.scad", &text, TOO_DEEP);
-    let text = format!("x = {}1{};\necho(x);\n", "abs(".repeat(DEEP), ")".repeat(DEEP));
+    let text = format!(
+        "x = {}1{};\necho(x);\n",
+        "abs(".repeat(DEEP),
+        ")".repeat(DEEP)
+    );
     check_error("nested_calls.scad", &text, TOO_DEEP);
     let text = format!("x = [{}1];\necho(x);\n", "for (i = [0:1]) ".repeat(DEEP));
     check_error("nested_comprehension.scad", &text, TOO_DEEP);
@@ -304,7 +312,11 @@ fn long_flat_chains() {
 #[test]
 fn non_tail_function_recursion_of_depth_a_million() {
     let text = "function f(n) = n <= 0 ? 0 : 1 + f(n-1);\necho(f(1000000));\n";
-    let loc = check_error("recursion.scad", text, "Recursion detected calling function 'f'");
+    let loc = check_error(
+        "recursion.scad",
+        text,
+        "Recursion detected calling function 'f'",
+    );
     // The error points at the recursive call in line 1.
     assert!(loc.starts_with("recursion.scad:1:"), "{loc}");
 }
@@ -320,7 +332,11 @@ fn non_tail_recursion_within_the_limit_succeeds() {
 #[test]
 fn module_recursion_of_depth_a_million() {
     let text = "module m(n) { if (n > 0) m(n - 1); else cube(1); }\nm(1000000);\n";
-    let loc = check_error("module_recursion.scad", text, "Recursion detected calling module 'm'");
+    let loc = check_error(
+        "module_recursion.scad",
+        text,
+        "Recursion detected calling module 'm'",
+    );
     assert!(loc.starts_with("module_recursion.scad:1:"), "{loc}");
 }
 
@@ -329,7 +345,11 @@ fn module_recursion_through_children() {
     // Each level passes its children on: the recursion runs through `children()`.
     let text = "module m(n) { if (n > 0) m(n - 1) children(); else children(); }\n\
                 m(1000000) cube(1);\n";
-    check_error("children_recursion.scad", text, "Recursion detected calling module 'm'");
+    check_error(
+        "children_recursion.scad",
+        text,
+        "Recursion detected calling module 'm'",
+    );
 }
 
 #[test]
@@ -343,14 +363,22 @@ fn mutual_recursion_of_functions() {
 #[test]
 fn infinite_recursion_of_function_literals() {
     let text = "f = function(n) 1 + f(n);\necho(f(1));\n";
-    check_error("literal_recursion.scad", text, "Recursion detected calling function");
+    check_error(
+        "literal_recursion.scad",
+        text,
+        "Recursion detected calling function",
+    );
 }
 
 #[test]
 fn recursion_in_default_arguments() {
     // Defaults are evaluated on every call: this recursion nests through them.
     let text = "function f(n, d = f(0)) = d;\necho(f(1));\n";
-    check_error("default_recursion.scad", text, "Recursion detected calling function 'f'");
+    check_error(
+        "default_recursion.scad",
+        text,
+        "Recursion detected calling function 'f'",
+    );
 }
 
 #[test]
@@ -359,7 +387,14 @@ fn deeply_nested_values() {
     // but values can). Every operation on it must end in a result or an error, not a crash.
     let build = "function nest(n, acc = []) = n <= 0 ? acc : nest(n - 1, [acc]);\n\
                  x = nest(999999, nest(999999));\n";
-    let ops = ["len(x * 2)", "len(x + x)", "len(-x)", "len(str(x))", "x == x", "max(x) == x[0]"];
+    let ops = [
+        "len(x * 2)",
+        "len(x + x)",
+        "len(-x)",
+        "len(str(x))",
+        "x == x",
+        "max(x) == x[0]",
+    ];
     let mut crashed = Vec::new();
     for (i, op) in ops.iter().enumerate() {
         let name = format!("deep_value_{i}.scad");
@@ -384,7 +419,11 @@ fn tail_recursion_of_a_million_steps_succeeds() {
     assert_eq!(echoes(&model), vec!["999999"]);
     let run = cli("tail.scad", text.as_bytes());
     assert_eq!(run.code, Some(0), "stderr:\n{}", run.stderr);
-    assert!(run.stderr.contains("ECHO: 999999"), "stderr:\n{}", run.stderr);
+    assert!(
+        run.stderr.contains("ECHO: 999999"),
+        "stderr:\n{}",
+        run.stderr
+    );
 }
 
 #[test]
@@ -402,9 +441,17 @@ fn tail_recursion_through_let_echo_and_assert_succeeds() {
 
 /// OpenSCAD's message, and a label that names the limit.
 fn expect_loop_limit(name: &str, text: &str) {
-    check_error(name, text, "Bad range parameter in for statement: too many elements");
+    check_error(
+        name,
+        text,
+        "Bad range parameter in for statement: too many elements",
+    );
     let model = load(name, text);
-    let report = model.errors().next().expect("an error").report(&model.sources);
+    let report = model
+        .errors()
+        .next()
+        .expect("an error")
+        .report(&model.sources);
     assert!(
         report.contains("at most 999999 times"),
         "the error does not name the limit:\n{}",
@@ -447,7 +494,10 @@ fn nested_for_loops_multiply_into_the_node_limit() {
 
 #[test]
 fn list_comprehension_over_the_loop_limit() {
-    expect_loop_limit("lc_range.scad", "x = [for (i = [0:2000000]) i];\necho(len(x));\n");
+    expect_loop_limit(
+        "lc_range.scad",
+        "x = [for (i = [0:2000000]) i];\necho(len(x));\n",
+    );
     expect_loop_limit("lc_each.scad", "x = [each [0:2000000]];\necho(len(x));\n");
 }
 
@@ -488,9 +538,7 @@ fn children_flood_doubling() {
 fn children_flood_by_repeated_index() {
     // `children([0, 0, ...])` repeats a child; nested, the copies multiply.
     let zeros = vec!["0"; 1000].join(",");
-    let text = format!(
-        "module rep() children([{zeros}]);\nrep() rep() rep() cube(1);\n"
-    );
+    let text = format!("module rep() children([{zeros}]);\nrep() rep() rep() cube(1);\n");
     check_error("children_index_flood.scad", &text, "nodes");
 }
 
@@ -549,8 +597,14 @@ fn check_noise(name: &str, bytes: &[u8]) {
     let (file, line, col) = model.sources.locate(first.span.expect("a located error"));
     assert_eq!(file, name);
     let loc = format!("{name}:{line}:{col}");
-    assert!(run.stderr.contains(&loc), "{name}: stderr lacks {loc}:\n{excerpt}");
-    assert!(run.stderr.contains(&first.message), "{name}: stderr lacks the message:\n{excerpt}");
+    assert!(
+        run.stderr.contains(&loc),
+        "{name}: stderr lacks {loc}:\n{excerpt}"
+    );
+    assert!(
+        run.stderr.contains(&first.message),
+        "{name}: stderr lacks the message:\n{excerpt}"
+    );
 }
 
 #[test]
@@ -591,7 +645,9 @@ fn syntax_error_caret_under_the_right_column() {
     let bar = lines[source_line].find('|').unwrap();
     assert_eq!(caret_line.find('|'), Some(bar), "gutters differ:\n{report}");
     // The caret sits under `)`: the 10th character of `sphere(r=);`.
-    let caret = caret_line.find('^').unwrap_or_else(|| panic!("no caret:\n{report}"));
+    let caret = caret_line
+        .find('^')
+        .unwrap_or_else(|| panic!("no caret:\n{report}"));
     assert_eq!(caret - (bar + 2), 9, "caret not under column 10:\n{report}");
     assert_eq!(&lines[source_line][caret..caret + 1], ")", "{report}");
     expect_cli_error(name, text.as_bytes(), "2 | sphere(r=);", "caret.scad:2:10");
@@ -632,7 +688,11 @@ fn two_syntax_errors_are_both_reported() {
     let run = cli(name, text.as_bytes());
     assert_eq!(run.code, Some(1), "stderr:\n{}", run.stderr);
     for loc in &locations[..2] {
-        assert!(run.stderr.contains(loc.as_str()), "stderr lacks {loc}:\n{}", run.stderr);
+        assert!(
+            run.stderr.contains(loc.as_str()),
+            "stderr lacks {loc}:\n{}",
+            run.stderr
+        );
     }
 }
 

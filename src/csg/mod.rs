@@ -72,20 +72,48 @@ pub enum NodeKind {
     Difference,
     Intersection,
     /// `render(convexity)`: a preview hint; a union for geometry.
-    Render { convexity: f64 },
+    Render {
+        convexity: f64,
+    },
     /// `translate rotate scale mirror multmatrix`, all as one matrix.
     Transform(Matrix4),
     /// RGBA; `[-1, -1, -1, a]` when no valid colour was given.
     Color([f64; 4]),
-    Cube { size: [f64; 3], center: bool },
-    Sphere { r: f64, facets: Facets },
-    Cylinder { h: f64, r1: f64, r2: f64, center: bool, facets: Facets },
+    Cube {
+        size: [f64; 3],
+        center: bool,
+    },
+    Sphere {
+        r: f64,
+        facets: Facets,
+    },
+    Cylinder {
+        h: f64,
+        r1: f64,
+        r2: f64,
+        center: bool,
+        facets: Facets,
+    },
     /// Faces as OpenSCAD lists them: clockwise seen from outside.
-    Polyhedron { points: Vec<[f64; 3]>, faces: Vec<Vec<usize>>, convexity: f64 },
-    Square { size: [f64; 2], center: bool },
-    Circle { r: f64, facets: Facets },
+    Polyhedron {
+        points: Vec<[f64; 3]>,
+        faces: Vec<Vec<usize>>,
+        convexity: f64,
+    },
+    Square {
+        size: [f64; 2],
+        center: bool,
+    },
+    Circle {
+        r: f64,
+        facets: Facets,
+    },
     /// `paths == None`: all points form one outline. Filled by the even-odd rule.
-    Polygon { points: Vec<[f64; 2]>, paths: Option<Vec<Vec<usize>>>, convexity: f64 },
+    Polygon {
+        points: Vec<[f64; 2]>,
+        paths: Option<Vec<Vec<usize>>>,
+        convexity: f64,
+    },
     LinearExtrude(LinearExtrude),
     RotateExtrude(RotateExtrude),
 }

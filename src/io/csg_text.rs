@@ -110,7 +110,8 @@ fn facets(f: &Facets) -> String {
 
 fn write_node(out: &mut String, node: &Node, dialect: CsgDialect) {
     let old = dialect == CsgDialect::OpenScad2021;
-    // Polyhedron and polygon points: 2021.01 printed the raw values with the echo formatter.
+    // Multmatrix entries and polyhedron/polygon points: 2021.01 printed them with the echo
+    // formatter (`1e-7`, `1e+6`), every other number in `%g` style (`1e-07`, `1e+06`).
     let point_fmt: fn(f64) -> String = if old { numfmt::echo } else { numfmt::csg };
     // `write!` to a String cannot fail.
     let _ = match &node.kind {
@@ -120,7 +121,7 @@ fn write_node(out: &mut String, node: &Node, dialect: CsgDialect) {
         NodeKind::Intersection => write!(out, "intersection()"),
         NodeKind::Render { convexity } => write!(out, "render(convexity = {})", num(*convexity)),
         NodeKind::Transform(m) => {
-            let rows: Vec<String> = m.iter().map(|r| vector(r, num)).collect();
+            let rows: Vec<String> = m.iter().map(|r| vector(r, point_fmt)).collect();
             write!(out, "multmatrix([{}])", rows.join(", "))
         }
         NodeKind::Color(c) => write!(out, "color({})", vector(c, num)),

@@ -73,7 +73,10 @@ pub enum ExprKind {
     /// `cond ? then : otherwise`
     Ternary(Box<Expr>, Box<Expr>, Box<Expr>),
     /// `callee(args)`; the callee is any postfix expression.
-    Call { callee: Box<Expr>, args: Vec<Argument> },
+    Call {
+        callee: Box<Expr>,
+        args: Vec<Argument>,
+    },
     /// `value[index]`
     Index(Box<Expr>, Box<Expr>),
     /// `value.name`

@@ -115,7 +115,12 @@ fn binary_op(op: BinaryOp) -> &'static str {
 }
 
 /// `assert(args)` / `echo(args)` with an optional ` body`.
-fn write_tail(f: &mut fmt::Formatter<'_>, word: &str, args: &[Argument], body: Option<&Expr>) -> fmt::Result {
+fn write_tail(
+    f: &mut fmt::Formatter<'_>,
+    word: &str,
+    args: &[Argument],
+    body: Option<&Expr>,
+) -> fmt::Result {
     write!(f, "{word}({})", Args(args))?;
     match body {
         Some(b) => write!(f, " {b}"),
@@ -215,22 +220,46 @@ mod tests {
     fn prints_as_openscad_2021() {
         let cases = [
             ("x*x", "(x * x)"),
-            ("-2^2 + 1.5e10 + 0.1 + 1e-7 + 123456789 + 1/3", "(((((-(2 ^ 2) + 1.5e+10) + 0.1) + 1e-7) + 1.23457e+8) + (1 / 3))"),
+            (
+                "-2^2 + 1.5e10 + 0.1 + 1e-7 + 123456789 + 1/3",
+                "(((((-(2 ^ 2) + 1.5e+10) + 0.1) + 1e-7) + 1.23457e+8) + (1 / 3))",
+            ),
             ("[0:1:2]", "[0 : 1 : 2]"),
-            ("[for(i=[0:3]) i, each x, if(x) 1 else 2, let(a=1) a]", "[for(i = [0 : 3]) (i), each (x), if(x) (1) else (2), let(a = 1) a]"),
-            ("[for(i=0, j=1; i<3; i=i+1, j=j+1) [i,j]]", "[for(i = 0, j = 1;(i < 3);i = (i + 1), j = (j + 1)) [i, j]]"),
-            ("echo(\"a\\n\\t\\\"\\\\\", x) x", "echo(\"a\\n\\t\\\"\\\\\", x) x"),
+            (
+                "[for(i=[0:3]) i, each x, if(x) 1 else 2, let(a=1) a]",
+                "[for(i = [0 : 3]) (i), each (x), if(x) (1) else (2), let(a = 1) a]",
+            ),
+            (
+                "[for(i=0, j=1; i<3; i=i+1, j=j+1) [i,j]]",
+                "[for(i = 0, j = 1;(i < 3);i = (i + 1), j = (j + 1)) [i, j]]",
+            ),
+            (
+                "echo(\"a\\n\\t\\\"\\\\\", x) x",
+                "echo(\"a\\n\\t\\\"\\\\\", x) x",
+            ),
             ("!x && -x || +x", "((!x && -x) || x)"),
             ("f(1)(2)[3].y", "(f(1))(2)[3].y"),
             ("function(x=1, y) x", "function(x = 1, y) x"),
             ("x%2/3 != 4 == 5 <= 6", "((((x % 2) / 3) != 4) == (5 <= 6))"),
             ("\"a\\rb\\x01c\\x7f d'e\"", "\"a\\rb\u{1}c\u{7f} d'e\""),
             ("[let(a = 1) for(i = a) i]", "[let(a = 1) (for(i = a) (i))]"),
-            ("[if (x) for(i=x) i else each x]", "[if(x) (for(i = x) (i)) else (each (x))]"),
-            ("[for(i=x, j=i) [i, j]]", "[for(i = x) (for(j = i) ([i, j]))]"),
+            (
+                "[if (x) for(i=x) i else each x]",
+                "[if(x) (for(i = x) (i)) else (each (x))]",
+            ),
+            (
+                "[for(i=x, j=i) [i, j]]",
+                "[for(i = x) (for(j = i) ([i, j]))]",
+            ),
             ("[for() each [1,2]]", "[each ([1, 2])]"),
-            ("a ? b ? 1 : 2 : c ? 3 : 4", "(a ? (b ? 1 : 2) : (c ? 3 : 4))"),
-            ("0.000011 + 1e-5 + 1234567", "((0.000011 + 0.00001) + 1.23457e+6)"),
+            (
+                "a ? b ? 1 : 2 : c ? 3 : 4",
+                "(a ? (b ? 1 : 2) : (c ? 3 : 4))",
+            ),
+            (
+                "0.000011 + 1e-5 + 1234567",
+                "((0.000011 + 0.00001) + 1.23457e+6)",
+            ),
             ("[-1, +1, - (1), -0, - -5]", "[-1, 1, -1, -0, --5]"),
             ("(1)(2) + undef(1)", "((1)(2) + (undef)(1))"),
             ("(-x)[0] + (-x)^2", "(-x[0] + (-x ^ 2))"),

@@ -99,12 +99,21 @@ impl Diagnostic {
             let (line, col) = file.line_col(span.start as usize);
             let _ = writeln!(out, "  --> {}:{line}:{col}", file.path.display());
             let text = file.text.lines().nth(line - 1).unwrap_or("");
-            let shown: String = text.chars().map(|c| if c == '\t' { ' ' } else { c }).collect();
+            let shown: String = text
+                .chars()
+                .map(|c| if c == '\t' { ' ' } else { c })
+                .collect();
             let width = line_width(text, col, span.len());
             let gutter = line.to_string().len();
             let _ = writeln!(out, "{:gutter$} |", "");
             let _ = writeln!(out, "{line} | {shown}");
-            let _ = write!(out, "{:gutter$} | {}{}", "", " ".repeat(col - 1), "^".repeat(width));
+            let _ = write!(
+                out,
+                "{:gutter$} | {}{}",
+                "",
+                " ".repeat(col - 1),
+                "^".repeat(width)
+            );
             if let Some(label) = &self.label {
                 let _ = write!(out, " {label}");
             }

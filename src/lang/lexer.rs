@@ -237,7 +237,9 @@ impl Lexer {
         let text = self.text.clone();
         let bytes = text.as_bytes();
         loop {
-            let Some(&b) = bytes.get(self.pos) else { return };
+            let Some(&b) = bytes.get(self.pos) else {
+                return;
+            };
             match b {
                 b' ' | b'\t' | b'\r' => self.pos += 1,
                 b'\n' => {
@@ -262,15 +264,20 @@ impl Lexer {
                         }
                         None => {
                             self.pos = bytes.len();
-                            let d = Diagnostic::error("unterminated comment", Some(self.span(start, start + 2)))
-                                .with_label("this comment is never closed")
-                                .with_help("end the comment with `*/` (block comments do not nest)");
+                            let d = Diagnostic::error(
+                                "unterminated comment",
+                                Some(self.span(start, start + 2)),
+                            )
+                            .with_label("this comment is never closed")
+                            .with_help("end the comment with `*/` (block comments do not nest)");
                             self.push(diags, d);
                         }
                     }
                 }
                 0xC2 if bytes.get(self.pos + 1) == Some(&0xA0) => self.pos += 2, // U+00A0
-                0xEF if bytes.get(self.pos + 1..self.pos + 3) == Some(&[0xBB, 0xBF]) => self.pos += 3, // U+FEFF
+                0xEF if bytes.get(self.pos + 1..self.pos + 3) == Some(&[0xBB, 0xBF]) => {
+                    self.pos += 3
+                } // U+FEFF
                 _ => return,
             }
         }
@@ -292,8 +299,12 @@ impl Lexer {
     fn scan(&mut self, diags: &mut Vec<Diagnostic>) -> TokenKind {
         use TokenKind::*;
         let start = self.pos;
-        let Some(b) = self.byte(start) else { return Eof };
-        if b.is_ascii_digit() || (b == b'.' && self.byte(start + 1).is_some_and(|c| c.is_ascii_digit())) {
+        let Some(b) = self.byte(start) else {
+            return Eof;
+        };
+        if b.is_ascii_digit()
+            || (b == b'.' && self.byte(start + 1).is_some_and(|c| c.is_ascii_digit()))
+        {
             return self.number(diags);
         }
         if is_id_start(b) {
@@ -359,10 +370,13 @@ impl Lexer {
     }
 
     fn digits(&self, mut i: usize, hex: bool) -> usize {
-        while self
-            .byte(i)
-            .is_some_and(|c| if hex { c.is_ascii_hexdigit() } else { c.is_ascii_digit() })
-        {
+        while self.byte(i).is_some_and(|c| {
+            if hex {
+                c.is_ascii_hexdigit()
+            } else {
+                c.is_ascii_digit()
+            }
+        }) {
             i += 1;
         }
         i
@@ -424,13 +438,19 @@ impl Lexer {
             let value = match u64::from_str_radix(&text[2..], 16) {
                 Ok(v) => {
                     if (v as f64) as u64 != v || v as f64 >= 18446744073709551616.0 {
-                        let d = Diagnostic::warning(format!("Integer \"{text}\" cannot be represented precisely"), Some(span));
+                        let d = Diagnostic::warning(
+                            format!("Integer \"{text}\" cannot be represented precisely"),
+                            Some(span),
+                        );
                         self.push(diags, d);
                     }
                     v as f64
                 }
                 Err(_) => {
-                    let d = Diagnostic::warning(format!("Hexadecimal constant \"{text}\" too large"), Some(span));
+                    let d = Diagnostic::warning(
+                        format!("Hexadecimal constant \"{text}\" too large"),
+                        Some(span),
+                    );
                     self.push(diags, d);
                     u64::MAX as f64
                 }
@@ -446,13 +466,18 @@ impl Lexer {
                 self.push(diags, d);
             }
             if best == int_len && !integer_is_exact(&text) {
-                let d = Diagnostic::warning(format!("Integer \"{text}\" cannot be represented precisely"), Some(span));
+                let d = Diagnostic::warning(
+                    format!("Integer \"{text}\" cannot be represented precisely"),
+                    Some(span),
+                );
                 self.push(diags, d);
             }
             TokenKind::Number(value)
         } else {
             let d = Diagnostic::warning(
-                format!("Variable names starting with digits (\"{text}\") will be removed in future releases."),
+                format!(
+                    "Variable names starting with digits (\"{text}\") will be removed in future releases."
+                ),
                 Some(span),
             );
             self.push(diags, d);
@@ -493,9 +518,12 @@ impl Lexer {
                 None => {
                     self.pos = i;
                     let what = if is_include { "include" } else { "use" };
-                    let d = Diagnostic::error(format!("unterminated {what} statement"), Some(self.span(start - 1, start)))
-                        .with_label("this `<` is never closed")
-                        .with_help(format!("write `{what} <file.scad>` with a closing `>`"));
+                    let d = Diagnostic::error(
+                        format!("unterminated {what} statement"),
+                        Some(self.span(start - 1, start)),
+                    )
+                    .with_label("this `<` is never closed")
+                    .with_help(format!("write `{what} <file.scad>` with a closing `>`"));
                     self.push(diags, d);
                     return TokenKind::Eof;
                 }
@@ -562,18 +590,23 @@ impl Lexer {
 
     /// One escape sequence at `i` (the backslash); returns the index after it.
     fn escape(&mut self, i: usize, out: &mut String, diags: &mut Vec<Diagnostic>) -> usize {
-        let hex_run = |n: usize| {
-            (1..=n).all(|k| self.byte(i + 1 + k).is_some_and(|c| c.is_ascii_hexdigit()))
-        };
+        let hex_run =
+            |n: usize| (1..=n).all(|k| self.byte(i + 1 + k).is_some_and(|c| c.is_ascii_hexdigit()));
         match self.byte(i + 1) {
             Some(b'n') => out.push('\n'),
             Some(b't') => out.push('\t'),
             Some(b'r') => out.push('\r'),
             Some(b'\\') => out.push('\\'),
             Some(b'"') => out.push('"'),
-            Some(b'x') if self.byte(i + 2).is_some_and(|c| (b'0'..=b'7').contains(&c)) && hex_run(2) => {
+            Some(b'x')
+                if self.byte(i + 2).is_some_and(|c| (b'0'..=b'7').contains(&c)) && hex_run(2) =>
+            {
                 let v = u32::from_str_radix(&self.text[i + 2..i + 4], 16).unwrap_or(0);
-                out.push(if v == 0 { ' ' } else { char::from_u32(v).unwrap_or(' ') });
+                out.push(if v == 0 {
+                    ' '
+                } else {
+                    char::from_u32(v).unwrap_or(' ')
+                });
                 return i + 4;
             }
             Some(b'u') if hex_run(4) => {
@@ -642,7 +675,11 @@ pub fn decode_source(bytes: &[u8]) -> String {
                 out.push_str(std::str::from_utf8(good).unwrap_or(""));
                 let n = e.error_len().unwrap_or(bad.len()).max(1);
                 for &b in &bad[..n] {
-                    out.push(if b == 0xA0 || b == 0xC2 { '\u{A0}' } else { '\u{FFFD}' });
+                    out.push(if b == 0xA0 || b == 0xC2 {
+                        '\u{A0}'
+                    } else {
+                        '\u{FFFD}'
+                    });
                 }
                 rest = &bad[n..];
             }

@@ -121,7 +121,10 @@ fn load_here(path: PathBuf, text: String, options: LoadOptions) -> Model {
         .into_iter()
         .map(Message::Diagnostic)
         .collect();
-    if messages.iter().any(|m| matches!(m, Message::Diagnostic(d) if d.is_error())) {
+    if messages
+        .iter()
+        .any(|m| matches!(m, Message::Diagnostic(d) if d.is_error()))
+    {
         return Model {
             sources,
             tree: Tree::default(),

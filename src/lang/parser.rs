@@ -201,8 +201,11 @@ impl<'p, 'a> Parser<'p, 'a> {
                 let span = self.span();
                 self.diags.push((
                     key,
-                    Diagnostic::error(format!("too many errors ({MAX_ERRORS}); parsing stopped"), Some(span))
-                        .with_label("stopped here"),
+                    Diagnostic::error(
+                        format!("too many errors ({MAX_ERRORS}); parsing stopped"),
+                        Some(span),
+                    )
+                    .with_label("stopped here"),
                 ));
                 self.aborted = true;
             }

@@ -52,7 +52,10 @@ impl Evaluator<'_> {
             match params.iter().position(|p| &p.name == name) {
                 Some(i) => bound[i] = true,
                 None if name.starts_with('$') => {}
-                None => self.warn(format!("variable {name} not specified as parameter"), a.span),
+                None => self.warn(
+                    format!("variable {name} not specified as parameter"),
+                    a.span,
+                ),
             }
             frame.set(name, a.value.clone());
         }

@@ -196,7 +196,10 @@ mod tests {
         assert_eq!(parse_color("green"), Some([0.0, 128.0 / 255.0, 0.0, 1.0]));
         assert_eq!(parse_color("Red"), Some([1.0, 0.0, 0.0, 1.0]));
         assert_eq!(parse_color("#f00"), Some([1.0, 0.0, 0.0, 1.0]));
-        assert_eq!(parse_color("#ff000080"), Some([1.0, 0.0, 0.0, 128.0 / 255.0]));
+        assert_eq!(
+            parse_color("#ff000080"),
+            Some([1.0, 0.0, 0.0, 128.0 / 255.0])
+        );
         assert_eq!(parse_color("#12"), None);
         assert_eq!(parse_color("nosuchcolour"), None);
     }

@@ -153,12 +153,15 @@ impl Evaluator<'_> {
             self.options.max_call_depth
         };
         self.abort(
-            Diagnostic::error(format!("Recursion detected calling {what} '{name}'"), Some(span))
-                .with_label(format!("more than {limit} nested calls"))
-                .with_help(
-                    "make the recursion a tail call (the recursive call as the whole result of a \
+            Diagnostic::error(
+                format!("Recursion detected calling {what} '{name}'"),
+                Some(span),
+            )
+            .with_label(format!("more than {limit} nested calls"))
+            .with_help(
+                "make the recursion a tail call (the recursive call as the whole result of a \
                      `?:` branch), which has no depth limit, or recurse less deeply",
-                ),
+            ),
         )
     }
 
@@ -249,12 +252,22 @@ impl Evaluator<'_> {
         }
     }
 
-    fn range_literal(&mut self, b: Value, s: Option<Value>, e: Value, literal: bool, span: Span) -> Value {
+    fn range_literal(
+        &mut self,
+        b: Value,
+        s: Option<Value>,
+        e: Value,
+        literal: bool,
+        span: Span,
+    ) -> Value {
         match (b, s, e) {
             (Value::Number(b), None, Value::Number(e)) => {
                 let (range, warning) = RangeValue::from_pair(b, e);
                 if let Some(w) = warning {
-                    self.message(super::Message::Diagnostic(Diagnostic::deprecated(w, Some(span))));
+                    self.message(super::Message::Diagnostic(Diagnostic::deprecated(
+                        w,
+                        Some(span),
+                    )));
                 }
                 Value::Range(range)
             }
@@ -271,9 +284,16 @@ impl Evaluator<'_> {
     }
 
     /// Variable lookup: `$` names dynamically, others lexically.
-    pub(crate) fn lookup_variable(&mut self, name: &str, env: &Env, span: Span, warn: bool) -> Value {
+    pub(crate) fn lookup_variable(
+        &mut self,
+        name: &str,
+        env: &Env,
+        span: Span,
+        warn: bool,
+    ) -> Value {
         let found = if is_special(name) {
-            self.lookup_special(name).or_else(|| self.special_builtin(name))
+            self.lookup_special(name)
+                .or_else(|| self.special_builtin(name))
         } else {
             env.lookup(name)
         };
@@ -320,7 +340,10 @@ impl Evaluator<'_> {
                 Callee::Nothing
             }
             other => {
-                self.warn(format!("Can't call function on {}", other.type_name()), span);
+                self.warn(
+                    format!("Can't call function on {}", other.type_name()),
+                    span,
+                );
                 Callee::Nothing
             }
         }
@@ -396,7 +419,10 @@ impl Evaluator<'_> {
             };
             if frame.has_local(name) {
                 self.warn(
-                    format!("Ignoring duplicate variable assignment {name} = {}", a.value),
+                    format!(
+                        "Ignoring duplicate variable assignment {name} = {}",
+                        a.value
+                    ),
                     a.span,
                 );
                 continue;
@@ -421,7 +447,12 @@ impl Evaluator<'_> {
     }
 
     /// `assert(condition, message)`: stops evaluation when the condition is false.
-    pub(crate) fn check_assert(&mut self, args: &[Argument], env: &Env, span: Span) -> EvalResult<()> {
+    pub(crate) fn check_assert(
+        &mut self,
+        args: &[Argument],
+        env: &Env,
+        span: Span,
+    ) -> EvalResult<()> {
         let argv = self.eval_args(args, env)?;
         let cond_expr = args
             .iter()
@@ -441,7 +472,13 @@ impl Evaluator<'_> {
     }
 
     /// A builtin function call.
-    fn call_builtin(&mut self, name: &str, args: &[Argument], env: &Env, span: Span) -> EvalResult<Value> {
+    fn call_builtin(
+        &mut self,
+        name: &str,
+        args: &[Argument],
+        env: &Env,
+        span: Span,
+    ) -> EvalResult<Value> {
         if name == "is_undef" {
             if args.len() != 1 {
                 self.warn("is_undef() number of parameters does not match", span);
@@ -449,7 +486,10 @@ impl Evaluator<'_> {
             }
             // Does not warn for an unknown variable.
             let v = match &args[0].value {
-                Expr { kind: ExprKind::Var(n), span } => self.lookup_variable(n, env, *span, false),
+                Expr {
+                    kind: ExprKind::Var(n),
+                    span,
+                } => self.lookup_variable(n, env, *span, false),
                 e => self.eval(e, env)?,
             };
             return Ok(Value::Bool(matches!(v, Value::Undef)));
@@ -492,12 +532,20 @@ impl Evaluator<'_> {
     fn eval_element(&mut self, e: &Expr, env: &Env, out: &mut Vec<Value>) -> EvalResult<()> {
         match &e.kind {
             ExprKind::LcFor(args, body) => self.lc_for(args, body, env, out),
-            ExprKind::LcForC { init, cond, update, body } => {
+            ExprKind::LcForC {
+                init,
+                cond,
+                update,
+                body,
+            } => {
                 let mut frame = Rc::new(Frame::child(env));
                 self.bind_let(init, &frame)?;
                 let mut count = 0usize;
                 loop {
-                    if !self.with_frame(&frame, |ev| ev.eval(cond, &frame))?.to_bool() {
+                    if !self
+                        .with_frame(&frame, |ev| ev.eval(cond, &frame))?
+                        .to_bool()
+                    {
                         return Ok(());
                     }
                     count += 1;
@@ -569,7 +617,13 @@ impl Evaluator<'_> {
         self.check_vector_len(out.len(), span)
     }
 
-    fn lc_for(&mut self, args: &[Argument], body: &Expr, env: &Env, out: &mut Vec<Value>) -> EvalResult<()> {
+    fn lc_for(
+        &mut self,
+        args: &[Argument],
+        body: &Expr,
+        env: &Env,
+        out: &mut Vec<Value>,
+    ) -> EvalResult<()> {
         let Some((first, rest)) = args.split_first() else {
             return Ok(());
         };
@@ -605,7 +659,10 @@ impl Evaluator<'_> {
                 (0..n).map(|i| Value::Number(r.nth(i))).collect()
             }
             Value::Vector(items) => items.iter().cloned().collect(),
-            Value::Str(s) => s.chars().map(|c| Value::Str(Rc::from(c.to_string()))).collect(),
+            Value::Str(s) => s
+                .chars()
+                .map(|c| Value::Str(Rc::from(c.to_string())))
+                .collect(),
             Value::Undef => Vec::new(),
             other => vec![other],
         })
@@ -630,7 +687,10 @@ impl Evaluator<'_> {
                 format!("Bad range parameter in for statement: too many elements ({n})"),
                 Some(span),
             )
-            .with_label(format!("a loop may run at most {} times", self.options.max_loop - 1))
+            .with_label(format!(
+                "a loop may run at most {} times",
+                self.options.max_loop - 1
+            ))
             .with_help("split the loop, or use a coarser step"),
         )
     }
@@ -639,7 +699,10 @@ impl Evaluator<'_> {
         if n > self.options.max_vector {
             return self.abort(
                 Diagnostic::error(
-                    format!("a vector has more than {} elements", self.options.max_vector),
+                    format!(
+                        "a vector has more than {} elements",
+                        self.options.max_vector
+                    ),
                     Some(span),
                 )
                 .with_help("build smaller lists"),

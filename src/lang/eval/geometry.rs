@@ -48,10 +48,30 @@ fn parameters(name: &str) -> &'static [&'static str] {
         "cylinder" => &["h", "r1", "r2", "center", "r", "d", "d1", "d2"],
         "polyhedron" => &["points", "faces", "convexity", "triangles"],
         "polygon" => &["points", "paths", "convexity"],
+        // `segments` and `v` (linear_extrude) and `start` (rotate_extrude) come from current
+        // OpenSCAD's `.csg` export.
         "linear_extrude" => &[
-            "file", "layer", "height", "origin", "scale", "center", "twist", "slices", "convexity",
+            "file",
+            "layer",
+            "height",
+            "origin",
+            "scale",
+            "center",
+            "twist",
+            "slices",
+            "convexity",
+            "segments",
+            "v",
         ],
-        "rotate_extrude" => &["file", "layer", "origin", "scale", "angle", "convexity"],
+        "rotate_extrude" => &[
+            "file",
+            "layer",
+            "origin",
+            "scale",
+            "angle",
+            "convexity",
+            "start",
+        ],
         "translate" | "scale" | "mirror" => &["v"],
         "rotate" => &["a", "v"],
         "multmatrix" => &["m"],
@@ -67,7 +87,8 @@ fn finite(v: Option<&Value>) -> Option<f64> {
 }
 
 fn echo_of(v: Option<&Value>) -> String {
-    v.map(Value::to_echo_string).unwrap_or_else(|| "undef".into())
+    v.map(Value::to_echo_string)
+        .unwrap_or_else(|| "undef".into())
 }
 
 fn defined(v: Option<&Value>) -> bool {
@@ -182,10 +203,19 @@ impl Evaluator<'_> {
         Facets { fn_, fa, fs }
     }
 
-    pub(crate) fn geometry_kind(&mut self, name: &str, a: &[ArgValue], span: Span) -> EvalResult<NodeKind> {
+    pub(crate) fn geometry_kind(
+        &mut self,
+        name: &str,
+        a: &[ArgValue],
+        span: Span,
+    ) -> EvalResult<NodeKind> {
         let declared = parameters(name);
         for arg in a {
-            if let Some(n) = arg.name.as_ref().filter(|n| !n.starts_with('$') && !declared.contains(&&***n)) {
+            if let Some(n) = arg
+                .name
+                .as_ref()
+                .filter(|n| !n.starts_with('$') && !declared.contains(&&***n))
+            {
                 self.warn(format!("variable {n} not specified as parameter"), arg.span);
             }
         }
@@ -230,7 +260,9 @@ impl Evaluator<'_> {
                         ),
                     ));
                 }
-                let mut faces = index_lists(pick(a, "faces", 1)).or(triangles).unwrap_or_default();
+                let mut faces = index_lists(pick(a, "faces", 1))
+                    .or(triangles)
+                    .unwrap_or_default();
                 faces.retain(|f| f.len() >= 3);
                 NodeKind::Polyhedron {
                     points: points::<3>(pick(a, "points", 0)),
@@ -279,8 +311,11 @@ impl Evaluator<'_> {
                 if angle > 360.0 || angle <= -360.0 {
                     angle = 360.0;
                 }
-                let start = num(pick(a, "start", usize::MAX))
-                    .unwrap_or(if given.is_some() { 0.0 } else { 180.0 });
+                let start = num(pick(a, "start", usize::MAX)).unwrap_or(if given.is_some() {
+                    0.0
+                } else {
+                    180.0
+                });
                 NodeKind::RotateExtrude(RotateExtrude {
                     angle,
                     start,
@@ -391,7 +426,10 @@ impl Evaluator<'_> {
         match num(pick(a, d, usize::MAX)) {
             Some(dv) => {
                 if rv.is_some() {
-                    let span = a.iter().find(|x| x.name.as_deref() == Some(d)).map(|x| x.span);
+                    let span = a
+                        .iter()
+                        .find(|x| x.name.as_deref() == Some(d))
+                        .map(|x| x.span);
                     self.warn(
                         format!("Ignoring radius variable '{r}' as diameter '{d}' is defined too."),
                         span.unwrap_or_default(),
@@ -414,7 +452,9 @@ impl Evaluator<'_> {
                         *o = *x;
                     }
                 }
-                for x in out {
+                // `[-1, -1, -1, a]` is the tree's "no colour" marker, as OpenSCAD exports it.
+                let marker = out[..3] == [-1.0; 3];
+                for x in out.into_iter().filter(|_| !marker) {
                     if !(0.0..=1.0).contains(&x) {
                         self.warn(
                             format!(
@@ -442,6 +482,14 @@ impl Evaluator<'_> {
     fn linear_extrude(&mut self, a: &[ArgValue], span: Span) -> NodeKind {
         // `h` as an alias of `height` came after 2021.01.
         let height = num(pick(a, "height", 0)).unwrap_or(100.0).max(0.0);
+        if let Some(v) = finite3(vec23(pick(a, "v", usize::MAX), 0.0)) {
+            if v[0] != 0.0 || v[1] != 0.0 || v[2] <= 0.0 {
+                self.warn(
+                    "linear_extrude(v=...) along a direction other than +Z is not supported; extruding along +Z",
+                    span,
+                );
+            }
+        }
         let scale = match pick(a, "scale", usize::MAX) {
             Some(Value::Number(s)) => [*s; 2],
             v => vec_n::<2>(v).unwrap_or([1.0; 2]),
@@ -486,7 +534,9 @@ fn rotation(a: Option<&Value>, v: Option<&Value>) -> (Matrix4, Option<String>) {
                     "When parameter a is supplied as vector, v is ignored rotate(a={ae}, v={ve})"
                 )),
                 (true, false) => None,
-                (false, true) => Some(format!("Problem converting rotate(a={ae}, v={ve}) parameter")),
+                (false, true) => Some(format!(
+                    "Problem converting rotate(a={ae}, v={ve}) parameter"
+                )),
                 (false, false) => Some(format!("Problem converting rotate(a={ae}) parameter")),
             };
             (m, warning)
@@ -496,7 +546,9 @@ fn rotation(a: Option<&Value>, v: Option<&Value>) -> (Matrix4, Option<String>) {
             let axis = finite3(vec23(v, 0.0));
             let warning = if v_given && axis.is_none() {
                 Some(match angle {
-                    Some(_) => format!("Problem converting rotate(..., v={}) parameter", echo_of(v)),
+                    Some(_) => {
+                        format!("Problem converting rotate(..., v={}) parameter", echo_of(v))
+                    }
                     None => format!(
                         "Problem converting rotate(a={}, v={}) parameter",
                         echo_of(a),
@@ -504,7 +556,10 @@ fn rotation(a: Option<&Value>, v: Option<&Value>) -> (Matrix4, Option<String>) {
                     ),
                 })
             } else if angle.is_none() {
-                Some(format!("Problem converting rotate(a={}) parameter", echo_of(a)))
+                Some(format!(
+                    "Problem converting rotate(a={}) parameter",
+                    echo_of(a)
+                ))
             } else {
                 None
             };

@@ -17,7 +17,6 @@ mod module;
 
 pub use frame::{Env, Frame};
 
-
 use super::ast::Program;
 use super::diag::Diagnostic;
 use super::value::Value;
@@ -244,10 +243,7 @@ impl<'o> Evaluator<'o> {
         if self.nodes > self.options.max_nodes {
             return self.abort(
                 Diagnostic::error(
-                    format!(
-                        "the model has more than {} nodes",
-                        self.options.max_nodes
-                    ),
+                    format!("the model has more than {} nodes", self.options.max_nodes),
                     Some(span),
                 )
                 .with_label("this instantiation passed the limit")

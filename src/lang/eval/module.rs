@@ -36,7 +36,11 @@ pub(crate) const UNSUPPORTED_MODULES: &[&str] = &[
 
 impl Evaluator<'_> {
     /// A scope's assignments into `frame`, in order, then its instantiations.
-    pub(crate) fn instantiate_scope_in(&mut self, scope: &Rc<Scope>, frame: Env) -> EvalResult<Vec<Node>> {
+    pub(crate) fn instantiate_scope_in(
+        &mut self,
+        scope: &Rc<Scope>,
+        frame: Env,
+    ) -> EvalResult<Vec<Node>> {
         self.with_frame(&frame, |ev| {
             ev.assign_all(scope, &frame)?;
             ev.instantiate_list(&scope.instantiations, &frame)
@@ -62,7 +66,11 @@ impl Evaluator<'_> {
     }
 
     /// A child block in a scope of its own under `env`.
-    pub(crate) fn instantiate_child_scope(&mut self, scope: &Rc<Scope>, env: &Env) -> EvalResult<Vec<Node>> {
+    pub(crate) fn instantiate_child_scope(
+        &mut self,
+        scope: &Rc<Scope>,
+        env: &Env,
+    ) -> EvalResult<Vec<Node>> {
         if scope.assignments.is_empty() && scope.instantiations.is_empty() {
             return Ok(Vec::new());
         }
@@ -72,7 +80,11 @@ impl Evaluator<'_> {
 
     fn instantiate(&mut self, inst: &Instantiation, env: &Env) -> EvalResult<Option<Node>> {
         let node = match &inst.kind {
-            InstantiationKind::IfElse { cond, then, otherwise } => {
+            InstantiationKind::IfElse {
+                cond,
+                then,
+                otherwise,
+            } => {
                 let branch = if self.eval(cond, env)?.to_bool() {
                     Some(then)
                 } else {
@@ -86,9 +98,12 @@ impl Evaluator<'_> {
                     None => None,
                 }
             }
-            InstantiationKind::Call { name, name_span, args, children } => {
-                self.call_module(name, *name_span, args, children, env, inst.span)?
-            }
+            InstantiationKind::Call {
+                name,
+                name_span,
+                args,
+                children,
+            } => self.call_module(name, *name_span, args, children, env, inst.span)?,
         };
         let Some(mut node) = node else {
             return Ok(None);
@@ -107,7 +122,12 @@ impl Evaluator<'_> {
     }
 
     /// A node with children, counted against the tree-size limit.
-    pub(crate) fn node(&mut self, kind: NodeKind, children: Vec<Node>, span: Span) -> EvalResult<Node> {
+    pub(crate) fn node(
+        &mut self,
+        kind: NodeKind,
+        children: Vec<Node>,
+        span: Span,
+    ) -> EvalResult<Node> {
         self.count_nodes(1, span)?;
         Ok(Node::new(kind, span).with_children(children))
     }
@@ -122,7 +142,11 @@ impl Evaluator<'_> {
         span: Span,
     ) -> EvalResult<Option<Node>> {
         match &**name {
-            "for" => return self.for_module(args, children, env, span, NodeKind::Group).map(Some),
+            "for" => {
+                return self
+                    .for_module(args, children, env, span, NodeKind::Group)
+                    .map(Some);
+            }
             "intersection_for" => {
                 return self
                     .for_module(args, children, env, span, NodeKind::Intersection)
@@ -131,7 +155,8 @@ impl Evaluator<'_> {
             "let" => {
                 let frame = Rc::new(Frame::child(env));
                 self.bind_let(args, &frame)?;
-                let nodes = self.with_frame(&frame, |ev| ev.instantiate_child_scope(children, &frame))?;
+                let nodes =
+                    self.with_frame(&frame, |ev| ev.instantiate_child_scope(children, &frame))?;
                 return self.node(NodeKind::Group, nodes, span).map(Some);
             }
             "echo" => {
@@ -147,12 +172,16 @@ impl Evaluator<'_> {
             _ => {}
         }
         if let Some((def, def_env)) = self.find_module(name, env)? {
-            return self.call_user_module(&def, &def_env, args, children, env, span).map(Some);
+            return self
+                .call_user_module(&def, &def_env, args, children, env, span)
+                .map(Some);
         }
         if UNSUPPORTED_MODULES.contains(&&**name) {
             self.error(
                 Diagnostic::error(
-                    format!("unsupported construct `{name}`: csgkit reads the CSG subset of OpenSCAD"),
+                    format!(
+                        "unsupported construct `{name}`: csgkit reads the CSG subset of OpenSCAD"
+                    ),
                     Some(name_span),
                 )
                 .with_label("not in the supported subset")
@@ -164,14 +193,21 @@ impl Evaluator<'_> {
             return Ok(None);
         }
         if super::geometry::is_geometry_module(name) {
-            return self.call_geometry_module(name, args, children, env, span).map(Some);
+            return self
+                .call_geometry_module(name, args, children, env, span)
+                .map(Some);
         }
         self.warn(format!("Ignoring unknown module '{name}'"), name_span);
         Ok(None)
     }
 
     /// `echo`/`assert` with children: a group only if the children made geometry.
-    fn group_if_any(&mut self, children: &Rc<Scope>, env: &Env, span: Span) -> EvalResult<Option<Node>> {
+    fn group_if_any(
+        &mut self,
+        children: &Rc<Scope>,
+        env: &Env,
+        span: Span,
+    ) -> EvalResult<Option<Node>> {
         let nodes = self.instantiate_child_scope(children, env)?;
         if nodes.is_empty() {
             Ok(None)
@@ -236,7 +272,10 @@ impl Evaluator<'_> {
         for a in &def.body.assignments {
             if def.params.iter().any(|p| p.name == a.name) && is_literal(&a.value.kind) {
                 self.warn(
-                    format!("Module {}: Parameter {} is overwritten with a literal", def.name, a.name),
+                    format!(
+                        "Module {}: Parameter {} is overwritten with a literal",
+                        def.name, a.name
+                    ),
                     a.span,
                 );
             }
@@ -256,12 +295,15 @@ impl Evaluator<'_> {
 
     fn recursion_error_module<T>(&mut self, name: &str, span: Span) -> EvalResult<T> {
         self.abort(
-            Diagnostic::error(format!("Recursion detected calling module '{name}'"), Some(span))
-                .with_label(format!(
-                    "more than {} nested module calls",
-                    self.options.max_module_depth
-                ))
-                .with_help("build deep structures with `for` loops instead of recursion"),
+            Diagnostic::error(
+                format!("Recursion detected calling module '{name}'"),
+                Some(span),
+            )
+            .with_label(format!(
+                "more than {} nested module calls",
+                self.options.max_module_depth
+            ))
+            .with_help("build deep structures with `for` loops instead of recursion"),
         )
     }
 
@@ -282,7 +324,13 @@ impl Evaluator<'_> {
         self.node(kind, nodes, span)
     }
 
-    fn for_loop(&mut self, args: &[Argument], body: &Rc<Scope>, env: &Env, out: &mut Vec<Node>) -> EvalResult<()> {
+    fn for_loop(
+        &mut self,
+        args: &[Argument],
+        body: &Rc<Scope>,
+        env: &Env,
+        out: &mut Vec<Node>,
+    ) -> EvalResult<()> {
         let Some((first, rest)) = args.split_first() else {
             out.extend(self.instantiate_child_scope(body, env)?);
             return Ok(());
@@ -300,7 +348,12 @@ impl Evaluator<'_> {
     }
 
     /// `children()`, `children(i)`, `children([i, j])`, `children([a:b])`.
-    fn children_module(&mut self, args: &[Argument], env: &Env, span: Span) -> EvalResult<Option<Node>> {
+    fn children_module(
+        &mut self,
+        args: &[Argument],
+        env: &Env,
+        span: Span,
+    ) -> EvalResult<Option<Node>> {
         let Some(call) = env.enclosing_module() else {
             return Ok(None);
         };
@@ -332,7 +385,9 @@ impl Evaluator<'_> {
                 if n >= self.options.max_loop as u64 {
                     return self.loop_limit_error_count(n, span);
                 }
-                (0..n).filter_map(|k| self.child_index(r.nth(k), count)).collect()
+                (0..n)
+                    .filter_map(|k| self.child_index(r.nth(k), count))
+                    .collect()
             }
             Some(other) => {
                 self.warn(
@@ -370,7 +425,12 @@ impl Evaluator<'_> {
 
     /// The chosen instantiations of a module's child block, its assignments re-run in a
     /// fresh frame under the caller's.
-    fn instantiate_children(&mut self, scope: &Rc<Scope>, caller: &Env, indices: &[usize]) -> EvalResult<Vec<Node>> {
+    fn instantiate_children(
+        &mut self,
+        scope: &Rc<Scope>,
+        caller: &Env,
+        indices: &[usize],
+    ) -> EvalResult<Vec<Node>> {
         let frame = Rc::new(Frame::with_scope(caller, scope));
         self.with_frame(&frame, |ev| {
             ev.assign_all(scope, &frame)?;

@@ -62,20 +62,32 @@ fn numbers_in_every_form() {
 
 #[test]
 fn tiny_and_huge_numbers() {
-    assert_eq!(kinds("1e-400 2.5e-324"), vec![num(0.0), num(5e-324), T::Eof]);
+    assert_eq!(
+        kinds("1e-400 2.5e-324"),
+        vec![num(0.0), num(5e-324), T::Eof]
+    );
     let (k, d) = lex("1e400");
     assert_eq!(k[0], num(f64::INFINITY));
-    assert!(d[0].is_error() && d[0].message == "number too large", "{d:?}");
+    assert!(
+        d[0].is_error() && d[0].message == "number too large",
+        "{d:?}"
+    );
 }
 
 #[test]
 fn integers_that_lose_precision_warn() {
     let (_, d) = lex("9007199254740993 9007199254740992");
     assert_eq!(d.len(), 1);
-    assert_eq!(d[0].message, "Integer \"9007199254740993\" cannot be represented precisely");
+    assert_eq!(
+        d[0].message,
+        "Integer \"9007199254740993\" cannot be represented precisely"
+    );
     let (k, d) = lex("0x10000000000000000");
     assert_eq!(k[0], num(u64::MAX as f64));
-    assert_eq!(d[0].message, "Hexadecimal constant \"0x10000000000000000\" too large");
+    assert_eq!(
+        d[0].message,
+        "Hexadecimal constant \"0x10000000000000000\" too large"
+    );
 }
 
 #[test]
@@ -93,7 +105,9 @@ fn digit_leading_identifiers_are_deprecated() {
 #[test]
 fn identifiers_and_keywords() {
     assert_eq!(
-        kinds("_a a_B9 $fn $ module function if else for let assert echo each true false undef modulex"),
+        kinds(
+            "_a a_B9 $fn $ module function if else for let assert echo each true false undef modulex"
+        ),
         vec![
             id("_a"),
             id("a_B9"),
@@ -115,17 +129,36 @@ fn identifiers_and_keywords() {
             T::Eof
         ]
     );
-    assert_eq!(kinds("inf nan PI include use"), vec![id("inf"), id("nan"), id("PI"), id("include"), id("use"), T::Eof]);
+    assert_eq!(
+        kinds("inf nan PI include use"),
+        vec![
+            id("inf"),
+            id("nan"),
+            id("PI"),
+            id("include"),
+            id("use"),
+            T::Eof
+        ]
+    );
 }
 
 #[test]
 fn strings_and_escapes() {
-    assert_eq!(kinds(r#""tab[\t] nl[\n] cr[\r]""#), vec![st("tab[\t] nl[\n] cr[\r]"), T::Eof]);
+    assert_eq!(
+        kinds(r#""tab[\t] nl[\n] cr[\r]""#),
+        vec![st("tab[\t] nl[\n] cr[\r]"), T::Eof]
+    );
     assert_eq!(kinds(r#""\\ \"""#), vec![st("\\ \""), T::Eof]);
     assert_eq!(kinds(r#""\x41\x42\x7a\x00|""#), vec![st("ABz |"), T::Eof]);
-    assert_eq!(kinds(r#""\u263A\U01F600\u00e9""#), vec![st("\u{263A}\u{1F600}é"), T::Eof]);
+    assert_eq!(
+        kinds(r#""\u263A\U01F600\u00e9""#),
+        vec![st("\u{263A}\u{1F600}é"), T::Eof]
+    );
     // Zero, surrogates and values past U+10FFFF become a space.
-    assert_eq!(kinds(r#""\u0000\ud800\U110000\U10FFFF""#), vec![st("   \u{10FFFF}"), T::Eof]);
+    assert_eq!(
+        kinds(r#""\u0000\ud800\U110000\U10FFFF""#),
+        vec![st("   \u{10FFFF}"), T::Eof]
+    );
     // Raw line feeds are dropped, carriage returns kept; UTF-8 passes through.
     assert_eq!(kinds("\"a\nb\r\nc↑😀\""), vec![st("ab\rc↑😀"), T::Eof]);
 }
@@ -154,21 +187,41 @@ fn unterminated_strings_and_comments_are_errors() {
 
 #[test]
 fn comments_do_not_nest() {
-    assert_eq!(kinds("a // c */ b\n c /* x /* y */ d"), vec![id("a"), id("c"), id("d"), T::Eof]);
+    assert_eq!(
+        kinds("a // c */ b\n c /* x /* y */ d"),
+        vec![id("a"), id("c"), id("d"), T::Eof]
+    );
     assert_eq!(kinds("/**/x/***/"), vec![id("x"), T::Eof]);
 }
 
 #[test]
 fn special_whitespace_and_bad_characters() {
-    assert_eq!(kinds("a\u{A0}b\u{FEFF}c\t\r\nd"), vec![id("a"), id("b"), id("c"), id("d"), T::Eof]);
+    assert_eq!(
+        kinds("a\u{A0}b\u{FEFF}c\t\r\nd"),
+        vec![id("a"), id("b"), id("c"), id("d"), T::Eof]
+    );
     let (k, _) = lex("a é↑ b @ ' \u{FFFD}");
     assert_eq!(
         k,
-        vec![id("a"), T::Error('é'), id("b"), T::Error('@'), T::Error('\''), T::Error('\u{FFFD}'), T::Eof]
+        vec![
+            id("a"),
+            T::Error('é'),
+            id("b"),
+            T::Error('@'),
+            T::Error('\''),
+            T::Error('\u{FFFD}'),
+            T::Eof
+        ]
     );
     // A bare Latin-1 no-break space decodes to U+00A0, other invalid bytes to U+FFFD.
-    assert_eq!(decode_source(b"a\xA0b\xC2c\xFFd"), "a\u{A0}b\u{A0}c\u{FFFD}d");
-    assert_eq!(kinds(&decode_source(b"a\xA0b")), vec![id("a"), id("b"), T::Eof]);
+    assert_eq!(
+        decode_source(b"a\xA0b\xC2c\xFFd"),
+        "a\u{A0}b\u{A0}c\u{FFFD}d"
+    );
+    assert_eq!(
+        kinds(&decode_source(b"a\xA0b")),
+        vec![id("a"), id("b"), T::Eof]
+    );
 }
 
 #[test]
@@ -212,7 +265,10 @@ fn operators() {
             T::Eof
         ]
     );
-    assert_eq!(kinds("a<=-b"), vec![id("a"), T::Le, T::Minus, id("b"), T::Eof]);
+    assert_eq!(
+        kinds("a<=-b"),
+        vec![id("a"), T::Le, T::Minus, id("b"), T::Eof]
+    );
     assert_eq!(kinds("\x03"), vec![T::Eot, T::Eof]);
 }
 
@@ -220,9 +276,18 @@ fn operators() {
 fn include_and_use_paths() {
     let inc = |s: &str| T::Include(Rc::from(s));
     let usee = |s: &str| T::Use(Rc::from(s));
-    assert_eq!(kinds("include <a b/c.scad>"), vec![inc("a b/c.scad"), T::Eof]);
-    assert_eq!(kinds("include\n\t <x.scad>use<y.scad>"), vec![inc("x.scad"), usee("y.scad"), T::Eof]);
-    assert_eq!(kinds("include = 1"), vec![id("include"), T::Assign, num(1.0), T::Eof]);
+    assert_eq!(
+        kinds("include <a b/c.scad>"),
+        vec![inc("a b/c.scad"), T::Eof]
+    );
+    assert_eq!(
+        kinds("include\n\t <x.scad>use<y.scad>"),
+        vec![inc("x.scad"), usee("y.scad"), T::Eof]
+    );
+    assert_eq!(
+        kinds("include = 1"),
+        vec![id("include"), T::Assign, num(1.0), T::Eof]
+    );
     let (k, d) = lex("include <a\nb.scad>");
     assert_eq!(k, vec![inc("ab.scad"), T::Eof]);
     assert_eq!(
@@ -230,7 +295,10 @@ fn include_and_use_paths() {
         "new lines in 'include<>'-statement is not defined - behavior may change in the future"
     );
     let (_, d) = lex("use <a\n>");
-    assert_eq!(d[0].message, "new lines 'use<>'-statement is not defined - behavior may change in the future");
+    assert_eq!(
+        d[0].message,
+        "new lines 'use<>'-statement is not defined - behavior may change in the future"
+    );
     let (k, d) = lex("include <never");
     assert_eq!(k, vec![T::Eof]);
     assert_eq!(d[0].message, "unterminated include statement");
@@ -262,7 +330,11 @@ fn ten_megabytes_of_noise_lex_quickly() {
     let text = decode_source(&bytes);
     let start = std::time::Instant::now();
     let (tokens, diags) = tokenize(FileId(0), &text);
-    assert!(start.elapsed().as_secs_f64() < 5.0, "took {:?}", start.elapsed());
+    assert!(
+        start.elapsed().as_secs_f64() < 5.0,
+        "took {:?}",
+        start.elapsed()
+    );
     assert!(tokens.len() > 1000);
     assert!(diags.len() <= MAX_DIAGNOSTICS);
 }

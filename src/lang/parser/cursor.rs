@@ -116,8 +116,12 @@ impl Cursor {
                     self.included_tokens += 1;
                     if self.included_tokens > MAX_INCLUDED_TOKENS {
                         let d = Diagnostic::error("too much included text", Some(t.span))
-                            .with_label(format!("more than {MAX_INCLUDED_TOKENS} tokens come from included files"))
-                            .with_help("a file is probably included many times over; parsing stopped");
+                            .with_label(format!(
+                                "more than {MAX_INCLUDED_TOKENS} tokens come from included files"
+                            ))
+                            .with_help(
+                                "a file is probably included many times over; parsing stopped",
+                            );
                         self.lex_diags.push((key, d));
                         self.frames.truncate(1);
                         self.done = true;

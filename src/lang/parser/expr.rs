@@ -27,7 +27,11 @@ pub(super) struct E {
 fn is_lc(e: &Expr) -> bool {
     matches!(
         e.kind,
-        ExprKind::LcFor(..) | ExprKind::LcForC { .. } | ExprKind::LcEach(..) | ExprKind::LcIf(..) | ExprKind::LcLet(..)
+        ExprKind::LcFor(..)
+            | ExprKind::LcForC { .. }
+            | ExprKind::LcEach(..)
+            | ExprKind::LcIf(..)
+            | ExprKind::LcLet(..)
     )
 }
 
@@ -157,7 +161,11 @@ impl Parser<'_, '_> {
             }
             let span = lhs.e.span.to(self.prev);
             let h = 1 + lhs.h.max(rhs.h);
-            lhs = self.mk(ExprKind::Binary(op, Box::new(lhs.e), Box::new(rhs.e)), span, h)?;
+            lhs = self.mk(
+                ExprKind::Binary(op, Box::new(lhs.e), Box::new(rhs.e)),
+                span,
+                h,
+            )?;
         }
         Ok(lhs)
     }
@@ -180,7 +188,9 @@ impl Parser<'_, '_> {
         match op {
             UnaryOp::Plus => Ok(operand),
             UnaryOp::Neg => match operand.e.kind {
-                ExprKind::Number(n) if !n.is_sign_negative() => self.mk(ExprKind::Number(-n), span, operand.h),
+                ExprKind::Number(n) if !n.is_sign_negative() => {
+                    self.mk(ExprKind::Number(-n), span, operand.h)
+                }
                 kind => {
                     let inner = Expr {
                         kind,
@@ -189,7 +199,11 @@ impl Parser<'_, '_> {
                     self.mk(ExprKind::Unary(op, Box::new(inner)), span, operand.h + 1)
                 }
             },
-            _ => self.mk(ExprKind::Unary(op, Box::new(operand.e)), span, operand.h + 1),
+            _ => self.mk(
+                ExprKind::Unary(op, Box::new(operand.e)),
+                span,
+                operand.h + 1,
+            ),
         }
     }
 
@@ -210,7 +224,11 @@ impl Parser<'_, '_> {
         let rhs = rhs?;
         let span = base.e.span.to(self.prev);
         let h = 1 + base.h.max(rhs.h);
-        self.mk(ExprKind::Binary(BinaryOp::Pow, Box::new(base.e), Box::new(rhs.e)), span, h)
+        self.mk(
+            ExprKind::Binary(BinaryOp::Pow, Box::new(base.e), Box::new(rhs.e)),
+            span,
+            h,
+        )
     }
 
     /// `call`: a primary followed by calls, indexing and members.
@@ -373,7 +391,8 @@ impl Parser<'_, '_> {
     fn let_element(&mut self) -> PResult<E> {
         let start = self.bump().span;
         let (args, ah) = self.paren_arguments()?;
-        let body = if starts_lc(self.kind()) || (self.at(&T::LParen) && starts_lc(self.kind_at(1))) {
+        let body = if starts_lc(self.kind()) || (self.at(&T::LParen) && starts_lc(self.kind_at(1)))
+        {
             self.element()?
         } else {
             self.expr()?
@@ -410,7 +429,11 @@ impl Parser<'_, '_> {
         self.expect(&T::RParen)?;
         let body = self.element()?;
         let h = 1 + h1.max(body.h);
-        self.mk(ExprKind::LcFor(init, Box::new(body.e)), start.to(self.prev), h)
+        self.mk(
+            ExprKind::LcFor(init, Box::new(body.e)),
+            start.to(self.prev),
+            h,
+        )
     }
 
     fn lc_each(&mut self) -> PResult<E> {
@@ -426,9 +449,17 @@ impl Parser<'_, '_> {
         let cond = self.expr()?;
         self.expect(&T::RParen)?;
         let then = self.element()?;
-        let other = if self.eat(&T::Else) { Some(self.element()?) } else { None };
+        let other = if self.eat(&T::Else) {
+            Some(self.element()?)
+        } else {
+            None
+        };
         let h = 1 + cond.h.max(then.h).max(other.as_ref().map_or(0, |o| o.h));
-        let kind = ExprKind::LcIf(Box::new(cond.e), Box::new(then.e), other.map(|o| Box::new(o.e)));
+        let kind = ExprKind::LcIf(
+            Box::new(cond.e),
+            Box::new(then.e),
+            other.map(|o| Box::new(o.e)),
+        );
         self.mk(kind, start.to(self.prev), h)
     }
 
@@ -440,7 +471,10 @@ impl Parser<'_, '_> {
         self.expect(&T::RParen)?;
         let body = self.expr()?;
         let h = 1 + ph.max(body.h);
-        let lit = FunctionLit { params, body: body.e };
+        let lit = FunctionLit {
+            params,
+            body: body.e,
+        };
         self.mk(ExprKind::FunctionLit(Rc::new(lit)), start.to(self.prev), h)
     }
 
@@ -450,7 +484,11 @@ impl Parser<'_, '_> {
         let (args, ah) = self.paren_arguments()?;
         let body = self.expr()?;
         let h = 1 + ah.max(body.h);
-        self.mk(ExprKind::Let(args, Box::new(body.e)), start.to(self.prev), h)
+        self.mk(
+            ExprKind::Let(args, Box::new(body.e)),
+            start.to(self.prev),
+            h,
+        )
     }
 
     /// `assert (args) [body]`, `echo (args) [body]`
@@ -458,7 +496,11 @@ impl Parser<'_, '_> {
         let is_assert = self.at(&T::Assert);
         let start = self.bump().span;
         let (args, ah) = self.paren_arguments()?;
-        let body = if starts_expr(self.kind()) { Some(self.expr()?) } else { None };
+        let body = if starts_expr(self.kind()) {
+            Some(self.expr()?)
+        } else {
+            None
+        };
         let h = 1 + ah.max(body.as_ref().map_or(0, |b| b.h));
         let body = body.map(|b| Box::new(b.e));
         let kind = if is_assert {
@@ -505,7 +547,11 @@ impl Parser<'_, '_> {
                 span: start.to(self.prev),
             });
             if !(self.at(&T::Comma) || self.at(&T::RParen) || (semi && self.at(&T::Semi))) {
-                let label = if semi { "expected `,`, `;` or `)`" } else { "expected `,` or `)`" };
+                let label = if semi {
+                    "expected `,`, `;` or `)`"
+                } else {
+                    "expected `,` or `)`"
+                };
                 return Err(self.fail(label));
             }
         }

@@ -5,7 +5,7 @@
 //!
 //! This is the only part of the language that touches the file system.
 
-use super::{Parser, ParseOptions};
+use super::{ParseOptions, Parser};
 use crate::lang::ast::Program;
 use crate::lang::diag::Diagnostic;
 use crate::lang::lexer::decode_source;
@@ -51,14 +51,21 @@ fn relative(path: &Path, base: &Path) -> String {
     let b: Vec<Component> = base.components().collect();
     let common = p.iter().zip(&b).take_while(|(x, y)| x == y).count();
     let mut parts: Vec<String> = vec!["..".to_string(); b.len() - common];
-    parts.extend(p[common..].iter().map(|c| c.as_os_str().to_string_lossy().into_owned()));
+    parts.extend(
+        p[common..]
+            .iter()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned()),
+    );
     parts.join("/")
 }
 
 impl<'a> Session<'a> {
     pub fn new(sources: &'a mut SourceMap, options: &'a ParseOptions, main: FileId) -> Session<'a> {
         let main_path = canonical(&sources.get(main).path);
-        let main_dir = main_path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let main_dir = main_path
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default();
         let mut s = Session {
             sources,
             options,
@@ -124,13 +131,23 @@ impl<'a> Session<'a> {
             return valid(p.to_path_buf());
         }
         let dir = self.sources.get(from).dir().to_path_buf();
-        valid(dir.join(p)).or_else(|| self.options.library_path.iter().find_map(|lib| valid(lib.join(p))))
+        valid(dir.join(p)).or_else(|| {
+            self.options
+                .library_path
+                .iter()
+                .find_map(|lib| valid(lib.join(p)))
+        })
     }
 
     /// Help text for a file that was not found: where it was looked for.
     pub fn search_help(&self, from: FileId, path: &str) -> String {
         let mut dirs = vec![self.sources.get(from).dir().display().to_string()];
-        dirs.extend(self.options.library_path.iter().map(|d| d.display().to_string()));
+        dirs.extend(
+            self.options
+                .library_path
+                .iter()
+                .map(|d| d.display().to_string()),
+        );
         let dirs: Vec<String> = dirs
             .into_iter()
             .map(|d| if d.is_empty() { ".".to_string() } else { d })
@@ -173,8 +190,13 @@ impl<'a> Session<'a> {
             }
             if self.in_progress.len() >= MAX_USE_DEPTH {
                 self.diagnostics.push(
-                    Diagnostic::error(format!("libraries nested too deep at '{}'", path.display()), None)
-                        .with_help(format!("more than {MAX_USE_DEPTH} libraries `use` each other in a chain")),
+                    Diagnostic::error(
+                        format!("libraries nested too deep at '{}'", path.display()),
+                        None,
+                    )
+                    .with_help(format!(
+                        "more than {MAX_USE_DEPTH} libraries `use` each other in a chain"
+                    )),
                 );
                 continue;
             }
@@ -204,8 +226,17 @@ mod tests {
 
     #[test]
     fn relative_paths_walk_up_and_down() {
-        assert_eq!(relative(Path::new("/a/b/c.scad"), Path::new("/a/b")), "c.scad");
-        assert_eq!(relative(Path::new("/a/b/lib/c.scad"), Path::new("/a/b")), "lib/c.scad");
-        assert_eq!(relative(Path::new("/a/x/c.scad"), Path::new("/a/b")), "../x/c.scad");
+        assert_eq!(
+            relative(Path::new("/a/b/c.scad"), Path::new("/a/b")),
+            "c.scad"
+        );
+        assert_eq!(
+            relative(Path::new("/a/b/lib/c.scad"), Path::new("/a/b")),
+            "lib/c.scad"
+        );
+        assert_eq!(
+            relative(Path::new("/a/x/c.scad"), Path::new("/a/b")),
+            "../x/c.scad"
+        );
     }
 }

@@ -12,7 +12,7 @@
 
 use super::{PResult, Parser};
 use crate::lang::ast::{
-    Assignment, FunctionDef, Instantiation, InstantiationKind, ModuleDef, Modifiers, Scope,
+    Assignment, FunctionDef, Instantiation, InstantiationKind, Modifiers, ModuleDef, Scope,
 };
 use crate::lang::diag::Diagnostic;
 use crate::lang::lexer::TokenKind as T;
@@ -47,7 +47,8 @@ impl ScopeBuilder {
         match self.functions.get(&f.name) {
             Some(&i) => self.scope.functions[i] = Rc::new(f),
             None => {
-                self.functions.insert(f.name.clone(), self.scope.functions.len());
+                self.functions
+                    .insert(f.name.clone(), self.scope.functions.len());
                 self.scope.functions.push(Rc::new(f));
             }
         }
@@ -57,7 +58,8 @@ impl ScopeBuilder {
         match self.modules.get(&m.name) {
             Some(&i) => self.scope.modules[i] = Rc::new(m),
             None => {
-                self.modules.insert(m.name.clone(), self.scope.modules.len());
+                self.modules
+                    .insert(m.name.clone(), self.scope.modules.len());
                 self.scope.modules.push(Rc::new(m));
             }
         }
@@ -213,7 +215,10 @@ impl Parser<'_, '_> {
             return Ok(());
         }
         let line = self.sess.sources.line(open);
-        Err(self.fail_help("expected `}`", Some(format!("the `{{` on line {line} is not closed"))))
+        Err(self.fail_help(
+            "expected `}`",
+            Some(format!("the `{{` on line {line} is not closed")),
+        ))
     }
 
     fn use_statement(&mut self) {
@@ -227,7 +232,10 @@ impl Parser<'_, '_> {
             }
             None => {
                 let help = self.sess.search_help(t.span.file, &path);
-                self.report(Diagnostic::warning(format!("Can't open library '{path}'."), None).with_help(help));
+                self.report(
+                    Diagnostic::warning(format!("Can't open library '{path}'."), None)
+                        .with_help(help),
+                );
             }
         }
     }
@@ -235,7 +243,9 @@ impl Parser<'_, '_> {
     /// `name = expr ;`
     fn assignment(&mut self, sb: &mut ScopeBuilder) -> PResult<()> {
         let t = self.bump();
-        let T::Ident(name) = t.kind else { return Ok(()) };
+        let T::Ident(name) = t.kind else {
+            return Ok(());
+        };
         self.bump();
         let value = self.expr()?;
         self.expect_semi()?;
@@ -272,7 +282,9 @@ impl Parser<'_, '_> {
         let prev_line = self.sess.sources.line(prev);
         let prev_main = self.sess.is_main(prev.file);
         if prev_main && self.sess.is_main(cur.file) {
-            return Some(format!("{name} was assigned on line {prev_line} but was overwritten"));
+            return Some(format!(
+                "{name} was assigned on line {prev_line} but was overwritten"
+            ));
         }
         let same_file = self.sess.canon_of(prev.file) == self.sess.canon_of(cur.file);
         if (same_file && prev_line != self.sess.sources.line(cur)) || (!same_file && prev_main) {
@@ -292,9 +304,14 @@ impl Parser<'_, '_> {
         let t = self.tok();
         let at_end = matches!(t.kind, T::Eof | T::RBrace);
         let assume = at_end || (t.newline_before && starts_statement(&t.kind));
-        let help = (assume && !at_end).then(|| "add `;` at the end of the previous line".to_string());
+        let help =
+            (assume && !at_end).then(|| "add `;` at the end of the previous line".to_string());
         let f = self.fail_help("expected `;`", help);
-        if assume && !self.aborted { Ok(()) } else { Err(f) }
+        if assume && !self.aborted {
+            Ok(())
+        } else {
+            Err(f)
+        }
     }
 
     /// `module name(params) statement`
@@ -336,7 +353,9 @@ impl Parser<'_, '_> {
         if !self.at(&T::Assign) {
             return Err(self.fail_help(
                 "expected `=`",
-                Some("a function definition reads `function name(parameters) = expression;`".into()),
+                Some(
+                    "a function definition reads `function name(parameters) = expression;`".into(),
+                ),
             ));
         }
         self.bump();
@@ -371,7 +390,9 @@ impl Parser<'_, '_> {
         self.enter()?;
         let kind = match self.kind() {
             T::If => self.if_else(),
-            T::Ident(_) | T::For | T::Let | T::Assert | T::Echo | T::Each => self.call_instantiation(),
+            T::Ident(_) | T::For | T::Let | T::Assert | T::Echo | T::Each => {
+                self.call_instantiation()
+            }
             _ if any => Err(self.fail("expected a module instantiation")),
             _ => Err(self.fail("expected a statement")),
         };
@@ -415,7 +436,11 @@ impl Parser<'_, '_> {
             "expected `;` or a child statement",
             Some("end the module instantiation with `;`, or give it children".into()),
         );
-        if assume && !self.aborted { Ok(()) } else { Err(f) }
+        if assume && !self.aborted {
+            Ok(())
+        } else {
+            Err(f)
+        }
     }
 
     /// `if (cond) child_statement [else child_statement]` (a dangling `else` binds innermost).
@@ -448,7 +473,9 @@ impl Parser<'_, '_> {
             T::LBrace => self.block(&mut sb, Mode::Child)?,
             // Most likely a forgotten `;` before the next statement.
             T::Ident(_) if assign => self.missing_child_semi()?,
-            T::Module | T::Function | T::Eof | T::RBrace | T::Use(_) | T::Eot => self.missing_child_semi()?,
+            T::Module | T::Function | T::Eof | T::RBrace | T::Use(_) | T::Eot => {
+                self.missing_child_semi()?
+            }
             _ => {
                 if let Some(inst) = self.instantiation()? {
                     sb.scope.instantiations.push(inst);

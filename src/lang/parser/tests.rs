@@ -17,13 +17,20 @@ pub(super) fn program(src: &str) -> (Scope, Vec<Diagnostic>, SourceMap) {
 }
 
 fn errors(src: &str) -> Vec<Diagnostic> {
-    program(src).1.into_iter().filter(|d| d.is_error()).collect()
+    program(src)
+        .1
+        .into_iter()
+        .filter(|d| d.is_error())
+        .collect()
 }
 
 /// Parses `x = SRC;` and returns the expression.
 pub(super) fn expr(src: &str) -> Expr {
     let (scope, diags, _) = program(&format!("x = {src};"));
-    assert!(diags.iter().all(|d| !d.is_error()), "errors for {src:?}: {diags:?}");
+    assert!(
+        diags.iter().all(|d| !d.is_error()),
+        "errors for {src:?}: {diags:?}"
+    );
     scope.assignments[0].value.clone()
 }
 
@@ -44,8 +51,14 @@ fn precedence_and_associativity() {
     assert_eq!(p("16^-2^-2"), "(16 ^ -(2 ^ -2))");
     assert_eq!(p("2 * -3 - 5"), "((2 * -3) - 5)");
     assert_eq!(p("!a^b"), "!(a ^ b)");
-    assert_eq!(p("1 + 2 * 3 % 4 / 5 - 6"), "((1 + (((2 * 3) % 4) / 5)) - 6)");
-    assert_eq!(p("a || b && c == d < e + f"), "(a || (b && (c == (d < (e + f)))))");
+    assert_eq!(
+        p("1 + 2 * 3 % 4 / 5 - 6"),
+        "((1 + (((2 * 3) % 4) / 5)) - 6)"
+    );
+    assert_eq!(
+        p("a || b && c == d < e + f"),
+        "(a || (b && (c == (d < (e + f)))))"
+    );
     assert_eq!(p("a < b | c & d << e"), "(a < (b | (c & (d << e))))");
     assert_eq!(p("a ? b : c ? d : e"), "(a ? b : (c ? d : e))");
     assert_eq!(p("a ? b ? 1 : 2 : 3"), "(a ? (b ? 1 : 2) : 3)");
@@ -67,7 +80,9 @@ fn prefix_forms_are_not_operands() {
     assert!(is_syntax_error("-echo(1) 2"));
     assert!(is_syntax_error("let(a=1) a ? 1 : 2 ? 3"));
     assert!(!is_syntax_error("1 + (let(a=1) a)"));
-    assert!(!is_syntax_error("[let(a=1) a, assert(true) 1, function(x) x]"));
+    assert!(!is_syntax_error(
+        "[let(a=1) a, assert(true) 1, function(x) x]"
+    ));
     let (_, diags, _) = program("x = 1 + let(a=1) a;");
     assert_eq!(diags[0].label.as_deref(), Some("expected an expression"));
     assert!(diags[0].help.as_deref().unwrap().contains("parentheses"));
@@ -77,14 +92,22 @@ fn prefix_forms_are_not_operands() {
 fn minus_folds_into_number_literals_once() {
     assert_eq!(expr("-5").kind, ExprKind::Number(-5.0));
     assert_eq!(expr("- 5").span.len(), 3);
-    assert!(matches!(expr("-(-5)").kind, ExprKind::Unary(UnaryOp::Neg, _)));
+    assert!(matches!(
+        expr("-(-5)").kind,
+        ExprKind::Unary(UnaryOp::Neg, _)
+    ));
     assert_eq!(p("- -5"), "--5");
     assert_eq!(p("-(-0)"), "--0");
     assert_eq!(p("-0"), "-0");
     // (-5)^2 is a power of the literal -5; -5^2 negates 5^2.
-    let ExprKind::Binary(BinaryOp::Pow, base, _) = expr("(-5)^2").kind else { panic!() };
+    let ExprKind::Binary(BinaryOp::Pow, base, _) = expr("(-5)^2").kind else {
+        panic!()
+    };
     assert_eq!(base.kind, ExprKind::Number(-5.0));
-    assert!(matches!(expr("-5^2").kind, ExprKind::Unary(UnaryOp::Neg, _)));
+    assert!(matches!(
+        expr("-5^2").kind,
+        ExprKind::Unary(UnaryOp::Neg, _)
+    ));
     // Unary plus disappears.
     assert_eq!(expr("+x").kind, ExprKind::Var("x".into()));
     assert_eq!(p("+-x"), "-x");
@@ -103,7 +126,9 @@ fn literals() {
     assert_eq!(p("[0:2]"), "[0 : 2]");
     assert_eq!(p("[0:0.5:2]"), "[0 : 0.5 : 2]");
     assert_eq!(p("[[0:3]]"), "[[0 : 3]]");
-    let ExprKind::Range { step, .. } = expr("[1:2:3]").kind else { panic!() };
+    let ExprKind::Range { step, .. } = expr("[1:2:3]").kind else {
+        panic!()
+    };
     assert_eq!(step.unwrap().kind, ExprKind::Number(2.0));
     assert_eq!(p("\"q\\\"\\\\\\n\\r\\x41\""), "\"q\\\"\\\\\\n\\rA\"");
 }
@@ -116,7 +141,9 @@ fn postfix_chains() {
     assert_eq!(p("a.b.c[1]"), "a.b.c[1]");
     assert_eq!(p("undef()"), "(undef)()");
     assert_eq!(p("f(a = 1, 2)"), "f(a = 1, 2)");
-    let ExprKind::Call { callee, args } = expr("f(1)(2)").kind else { panic!() };
+    let ExprKind::Call { callee, args } = expr("f(1)(2)").kind else {
+        panic!()
+    };
     assert_eq!(args.len(), 1);
     assert!(matches!(callee.kind, ExprKind::Call { .. }));
 }
@@ -127,14 +154,30 @@ fn list_comprehensions() {
         p("[for(i=[0:3]) i, each x, if(x) 1 else 2, let(a=1) a]"),
         "[for(i = [0 : 3]) (i), each (x), if(x) (1) else (2), let(a = 1) a]"
     );
-    assert_eq!(p("[for(i=0; i<3; i=i+1) i]"), "[for(i = 0;(i < 3);i = (i + 1)) i]");
-    assert_eq!(p("[for(i=x, j=i) [i, j]]"), "[for(i = x) (for(j = i) ([i, j]))]");
+    assert_eq!(
+        p("[for(i=0; i<3; i=i+1) i]"),
+        "[for(i = 0;(i < 3);i = (i + 1)) i]"
+    );
+    assert_eq!(
+        p("[for(i=x, j=i) [i, j]]"),
+        "[for(i = x) (for(j = i) ([i, j]))]"
+    );
     assert_eq!(p("[for() 1]"), "[1]");
     // `[let(x=2) x]` is a plain Let expression; an LcLet needs a comprehension body.
-    assert!(matches!(expr("[let(x=2) x]").kind, ExprKind::Vector(ref v) if matches!(v[0].kind, ExprKind::Let(..))));
-    assert!(matches!(expr("[let(x=2) each x]").kind, ExprKind::Vector(ref v) if matches!(v[0].kind, ExprKind::LcLet(..))));
-    assert_eq!(p("[let(a=1) let(b=2) for(i=[a,b]) i]"), "[let(a = 1) (let(b = 2) (for(i = [a, b]) (i)))]");
-    assert_eq!(p("[let(a=1) (for(i=a) i)]"), "[let(a = 1) (for(i = a) (i))]");
+    assert!(
+        matches!(expr("[let(x=2) x]").kind, ExprKind::Vector(ref v) if matches!(v[0].kind, ExprKind::Let(..)))
+    );
+    assert!(
+        matches!(expr("[let(x=2) each x]").kind, ExprKind::Vector(ref v) if matches!(v[0].kind, ExprKind::LcLet(..)))
+    );
+    assert_eq!(
+        p("[let(a=1) let(b=2) for(i=[a,b]) i]"),
+        "[let(a = 1) (let(b = 2) (for(i = [a, b]) (i)))]"
+    );
+    assert_eq!(
+        p("[let(a=1) (for(i=a) i)]"),
+        "[let(a = 1) (for(i = a) (i))]"
+    );
     assert_eq!(p("[(for(i=x) i)]"), "[for(i = x) (i)]");
     assert_eq!(p("[(let(a=1) a) + 1]"), "[(let(a = 1) a + 1)]");
     // A dangling else binds to the innermost if.
@@ -155,9 +198,14 @@ fn let_assert_echo_and_function_literals() {
     assert_eq!(p("assert(x)"), "assert(x)");
     assert_eq!(p("echo()"), "echo()");
     assert_eq!(p("echo(\"a\") assert(b) 1"), "echo(\"a\") assert(b) 1");
-    assert_eq!(p("function(x = 1, y) function(z) x + z"), "function(x = 1, y) function(z) (x + z)");
+    assert_eq!(
+        p("function(x = 1, y) function(z) x + z"),
+        "function(x = 1, y) function(z) (x + z)"
+    );
     assert_eq!(p("function() 1"), "function() 1");
-    let ExprKind::Assert(_, body) = expr("assert(true)").kind else { panic!() };
+    let ExprKind::Assert(_, body) = expr("assert(true)").kind else {
+        panic!()
+    };
     assert!(body.is_none());
 }
 
@@ -180,10 +228,18 @@ fn spans_cover_their_source() {
     let (scope, _, sources) = program("x = 1 +\n  f(2);");
     let a = &scope.assignments[0];
     let text = &sources.get(a.span.file).text;
-    assert_eq!(&text[a.span.start as usize..a.span.end as usize], "x = 1 +\n  f(2);");
+    assert_eq!(
+        &text[a.span.start as usize..a.span.end as usize],
+        "x = 1 +\n  f(2);"
+    );
     let v = &a.value;
-    assert_eq!(&text[v.span.start as usize..v.span.end as usize], "1 +\n  f(2)");
-    let ExprKind::Binary(_, _, r) = &v.kind else { panic!() };
+    assert_eq!(
+        &text[v.span.start as usize..v.span.end as usize],
+        "1 +\n  f(2)"
+    );
+    let ExprKind::Binary(_, _, r) = &v.kind else {
+        panic!()
+    };
     assert_eq!(sources.line(r.span), 2);
 }
 
@@ -207,7 +263,14 @@ fn statements_and_scopes() {
     let names: Vec<&str> = m.body.assignments.iter().map(|a| &*a.name).collect();
     assert_eq!(names, ["c", "d"]);
     assert_eq!(m.body.instantiations.len(), 1);
-    let InstantiationKind::Call { children, name_span, .. } = &scope.instantiations[0].kind else { panic!() };
+    let InstantiationKind::Call {
+        children,
+        name_span,
+        ..
+    } = &scope.instantiations[0].kind
+    else {
+        panic!()
+    };
     assert_eq!(name_span.len(), "translate".len());
     assert_eq!(children.assignments.len(), 1);
     assert_eq!(children.instantiations.len(), 2);
@@ -216,7 +279,9 @@ fn statements_and_scopes() {
     let mut chain = Vec::new();
     loop {
         chain.push(call_name(inst).to_string());
-        let InstantiationKind::Call { children, .. } = &inst.kind else { break };
+        let InstantiationKind::Call { children, .. } = &inst.kind else {
+            break;
+        };
         match children.instantiations.first() {
             Some(i) => inst = i,
             None => break,
@@ -226,36 +291,75 @@ fn statements_and_scopes() {
     // A module body may be one statement; definitions nest in bodies.
     let (scope, diags, _) = program("module a() cube(); module b() module c() x = 1;");
     assert!(diags.is_empty(), "{diags:?}");
-    assert_eq!(scope.module("b").unwrap().body.modules[0].name.as_ref(), "c");
+    assert_eq!(
+        scope.module("b").unwrap().body.modules[0].name.as_ref(),
+        "c"
+    );
 }
 
 #[test]
 fn if_else_binds_the_innermost_if() {
     let (scope, _, _) = program("if (a) if (b) x(); else y();");
     assert_eq!(scope.instantiations.len(), 1);
-    let InstantiationKind::IfElse { then, otherwise, .. } = &scope.instantiations[0].kind else { panic!() };
-    assert!(otherwise.is_none());
-    let InstantiationKind::IfElse { otherwise, .. } = &then.instantiations[0].kind else { panic!() };
-    assert_eq!(call_name(&otherwise.as_ref().unwrap().instantiations[0]), "y");
-    let (scope, _, _) = program("if (a) { b = 1; } else if (c) d(); else { e(); }");
-    let InstantiationKind::IfElse { then, otherwise, .. } = &scope.instantiations[0].kind else { panic!() };
-    assert_eq!(then.assignments.len(), 1);
-    let InstantiationKind::IfElse { otherwise, .. } = &otherwise.as_ref().unwrap().instantiations[0].kind else {
+    let InstantiationKind::IfElse {
+        then, otherwise, ..
+    } = &scope.instantiations[0].kind
+    else {
         panic!()
     };
-    assert_eq!(call_name(&otherwise.as_ref().unwrap().instantiations[0]), "e");
+    assert!(otherwise.is_none());
+    let InstantiationKind::IfElse { otherwise, .. } = &then.instantiations[0].kind else {
+        panic!()
+    };
+    assert_eq!(
+        call_name(&otherwise.as_ref().unwrap().instantiations[0]),
+        "y"
+    );
+    let (scope, _, _) = program("if (a) { b = 1; } else if (c) d(); else { e(); }");
+    let InstantiationKind::IfElse {
+        then, otherwise, ..
+    } = &scope.instantiations[0].kind
+    else {
+        panic!()
+    };
+    assert_eq!(then.assignments.len(), 1);
+    let InstantiationKind::IfElse { otherwise, .. } =
+        &otherwise.as_ref().unwrap().instantiations[0].kind
+    else {
+        panic!()
+    };
+    assert_eq!(
+        call_name(&otherwise.as_ref().unwrap().instantiations[0]),
+        "e"
+    );
 }
 
 #[test]
 fn modifiers_stack_and_star_drops() {
-    let (scope, diags, _) = program("!cube(); %#sphere(); *cube(); *if (1) a(); else b(); #if (x) c(); d() *e();");
+    let (scope, diags, _) =
+        program("!cube(); %#sphere(); *cube(); *if (1) a(); else b(); #if (x) c(); d() *e();");
     assert!(diags.is_empty(), "{diags:?}");
     let i = &scope.instantiations;
     assert_eq!(i.len(), 4);
-    assert_eq!(i[0].modifiers, Modifiers { root: true, ..Default::default() });
-    assert_eq!(i[1].modifiers, Modifiers { highlight: true, background: true, root: false });
+    assert_eq!(
+        i[0].modifiers,
+        Modifiers {
+            root: true,
+            ..Default::default()
+        }
+    );
+    assert_eq!(
+        i[1].modifiers,
+        Modifiers {
+            highlight: true,
+            background: true,
+            root: false
+        }
+    );
     assert!(matches!(i[2].kind, InstantiationKind::IfElse { .. }) && i[2].modifiers.highlight);
-    let InstantiationKind::Call { children, .. } = &i[3].kind else { panic!() };
+    let InstantiationKind::Call { children, .. } = &i[3].kind else {
+        panic!()
+    };
     assert!(children.instantiations.is_empty());
 }
 
@@ -265,7 +369,10 @@ fn reassignment_replaces_in_place_and_warns() {
     let names: Vec<&str> = scope.assignments.iter().map(|a| &*a.name).collect();
     assert_eq!(names, ["myval", "i"]);
     assert_eq!(scope.assignments[0].value.kind, ExprKind::Number(7.0));
-    assert_eq!(scope.assignments[0].span.start, 0, "keeps the first position");
+    assert_eq!(
+        scope.assignments[0].span.start, 0,
+        "keeps the first position"
+    );
     let msgs: Vec<&str> = diags.iter().map(|d| d.message.as_str()).collect();
     assert_eq!(
         msgs,
@@ -281,9 +388,12 @@ fn reassignment_replaces_in_place_and_warns() {
         "WARNING: myval was assigned on line 1 but was overwritten in file t.scad, line 4"
     );
     // Child scopes and module bodies follow the same rule; different scopes do not clash.
-    let (scope, diags, _) = program("a = 1; translate() { a = 2; a = 3; } module m() { b = 1; b = 2; }");
+    let (scope, diags, _) =
+        program("a = 1; translate() { a = 2; a = 3; } module m() { b = 1; b = 2; }");
     assert_eq!(diags.len(), 2, "{diags:?}");
-    let InstantiationKind::Call { children, .. } = &scope.instantiations[0].kind else { panic!() };
+    let InstantiationKind::Call { children, .. } = &scope.instantiations[0].kind else {
+        panic!()
+    };
     assert_eq!(children.assignments.len(), 1);
     assert_eq!(children.assignments[0].value.kind, ExprKind::Number(3.0));
     // After EOT (command-line assignments) there is no warning.
@@ -294,11 +404,15 @@ fn reassignment_replaces_in_place_and_warns() {
 
 #[test]
 fn definitions_are_hoisted_and_replaced() {
-    let (scope, diags, _) =
-        program("function f() = 1; module m() cube(); f = 2; function f() = 3; module m() sphere();");
+    let (scope, diags, _) = program(
+        "function f() = 1; module m() cube(); f = 2; function f() = 3; module m() sphere();",
+    );
     assert!(diags.is_empty());
     assert_eq!(scope.functions.len(), 1);
-    assert_eq!(scope.function("f").unwrap().body.kind, ExprKind::Number(3.0));
+    assert_eq!(
+        scope.function("f").unwrap().body.kind,
+        ExprKind::Number(3.0)
+    );
     assert_eq!(scope.modules.len(), 1);
     let body = &scope.module("m").unwrap().body;
     assert_eq!(call_name(&body.instantiations[0]), "sphere");
@@ -309,7 +423,10 @@ fn definitions_are_hoisted_and_replaced() {
 fn definitions_are_not_allowed_among_children() {
     let ds = errors("translate() { module m() {} cube(); }\nunion() { function f() = 1; }");
     assert_eq!(ds.len(), 2, "{ds:?}");
-    assert_eq!(ds[0].label.as_deref(), Some("expected an assignment or a module instantiation"));
+    assert_eq!(
+        ds[0].label.as_deref(),
+        Some("expected an assignment or a module instantiation")
+    );
     assert!(ds[0].help.as_deref().unwrap().contains("not allowed"));
     assert!(errors("if (1) { module m() {} }").len() == 1);
     assert!(errors("{ module m() {} function f() = 1; }").is_empty());
@@ -329,7 +446,11 @@ fn syntax_errors_point_at_the_token_and_say_what_was_expected() {
     let d = &diags[0];
     assert_eq!(d.message, "syntax error");
     assert_eq!(d.label.as_deref(), Some("expected an expression"));
-    assert!(d.report(&sources).contains("t.scad:2:10"), "{}", d.report(&sources));
+    assert!(
+        d.report(&sources).contains("t.scad:2:10"),
+        "{}",
+        d.report(&sources)
+    );
     let cases = [
         ("x = 1 2;", "expected `;`"),
         ("x = (1;", "expected `)`"),
@@ -360,7 +481,8 @@ fn syntax_errors_point_at_the_token_and_say_what_was_expected() {
 
 #[test]
 fn recovery_reports_several_errors() {
-    let (scope, diags, _) = program("a = ;\nb = 2;\ncube(;\nc = 3;\nmodule m() { x = ; y = 1; }\nd = 4");
+    let (scope, diags, _) =
+        program("a = ;\nb = 2;\ncube(;\nc = 3;\nmodule m() { x = ; y = 1; }\nd = 4");
     let errs: Vec<&Diagnostic> = diags.iter().filter(|d| d.is_error()).collect();
     assert_eq!(errs.len(), 4, "{diags:?}");
     let names: Vec<&str> = scope.assignments.iter().map(|a| &*a.name).collect();
@@ -418,7 +540,11 @@ fn deep_nesting_fails_cleanly_and_quickly() {
         for src in cases {
             let start = std::time::Instant::now();
             let ds = errors(&src);
-            assert!(start.elapsed().as_secs_f64() < 2.0, "slow: {:?}", &src[..20]);
+            assert!(
+                start.elapsed().as_secs_f64() < 2.0,
+                "slow: {:?}",
+                &src[..20]
+            );
             assert_eq!(ds.len(), 1, "{:?}: {ds:?}", &src[..20]);
             assert_eq!(ds[0].message, "nesting too deep", "{:?}", &src[..20]);
             assert!(ds[0].help.is_some());
@@ -448,13 +574,21 @@ fn ten_megabytes_of_noise_parse_quickly() {
     let text = crate::lang::lexer::decode_source(&bytes);
     let start = std::time::Instant::now();
     let (_, out) = parse_text("noise.scad", &text);
-    assert!(start.elapsed().as_secs_f64() < 3.0, "took {:?}", start.elapsed());
+    assert!(
+        start.elapsed().as_secs_f64() < 3.0,
+        "took {:?}",
+        start.elapsed()
+    );
     assert!(out.diagnostics.iter().any(|d| d.is_error()));
     // Printable noise (no early non-ASCII stop) as well.
     let ascii: String = bytes.iter().map(|b| (b' ' + b % 95) as char).collect();
     let start = std::time::Instant::now();
     let (_, out) = parse_text("noise.scad", &ascii);
-    assert!(start.elapsed().as_secs_f64() < 3.0, "took {:?}", start.elapsed());
+    assert!(
+        start.elapsed().as_secs_f64() < 3.0,
+        "took {:?}",
+        start.elapsed()
+    );
     assert!(out.diagnostics.iter().any(|d| d.is_error()));
 }
 
@@ -463,7 +597,11 @@ fn a_long_flat_program_parses_in_linear_time() {
     let src = "a = [1, 2, 3] * 2 + f(x, y = 3);\ncube([1, 2, 3]);\n".repeat(50_000);
     let start = std::time::Instant::now();
     let (scope, diags, _) = program(&src);
-    assert!(start.elapsed().as_secs_f64() < 3.0, "took {:?}", start.elapsed());
+    assert!(
+        start.elapsed().as_secs_f64() < 3.0,
+        "took {:?}",
+        start.elapsed()
+    );
     assert_eq!(diags.len(), 49_999);
     assert_eq!(scope.assignments.len(), 1);
     assert_eq!(scope.instantiations.len(), 50_000);

@@ -71,7 +71,9 @@ fn include_splices_tokens_anywhere() {
     let a = &scope.assignments[0];
     let (name, line, col) = sources.locate(a.span);
     assert_eq!((name, line, col), ("lib/defaults.scad", 1, 1));
-    let InstantiationKind::Call { name_span, .. } = &body.instantiations[0].kind else { panic!() };
+    let InstantiationKind::Call { name_span, .. } = &body.instantiations[0].kind else {
+        panic!()
+    };
     assert_eq!(sources.locate(*name_span).0, "lib/stmts.scad");
 }
 
@@ -82,7 +84,10 @@ fn include_looks_in_the_including_files_directory_then_the_library_path() {
     dir.write("libs/inner.scad", "v = \"inner\";\n");
     dir.write("inner.scad", "v = \"wrong\";\n");
     dir.write("main/inner.scad", "w = \"main dir\";\n");
-    let main = dir.write("main/m.scad", "include <shared.scad>\ninclude <inner.scad>\n");
+    let main = dir.write(
+        "main/m.scad",
+        "include <shared.scad>\ninclude <inner.scad>\n",
+    );
     let (program, diags, _) = parse_file(&main, vec![dir.0.join("libs")]);
     assert!(diags.is_empty(), "{diags:?}");
     let a = &program.scope.assignments;
@@ -93,11 +98,17 @@ fn include_looks_in_the_including_files_directory_then_the_library_path() {
 #[test]
 fn missing_files_warn_as_openscad_does() {
     let dir = TempDir::new();
-    let main = dir.write("m.scad", "include <nothere.scad>\nuse <nolib.scad>\necho(1);\n");
+    let main = dir.write(
+        "m.scad",
+        "include <nothere.scad>\nuse <nolib.scad>\necho(1);\n",
+    );
     let (program, diags, sources) = parse_file(&main, vec![]);
     assert_eq!(
         lines(&diags, &sources),
-        ["WARNING: Can't open include file 'nothere.scad'.", "WARNING: Can't open library 'nolib.scad'."]
+        [
+            "WARNING: Can't open include file 'nothere.scad'.",
+            "WARNING: Can't open library 'nolib.scad'."
+        ]
     );
     assert!(diags[0].help.as_deref().unwrap().contains("nothere.scad"));
     assert_eq!(program.scope.instantiations.len(), 1);
@@ -107,14 +118,23 @@ fn missing_files_warn_as_openscad_does() {
 #[test]
 fn include_cycles_are_refused_like_openscad() {
     let dir = TempDir::new();
-    let main = dir.write("self.scad", "echo(\"a\");\ninclude <self.scad>\necho(\"b\");\n");
+    let main = dir.write(
+        "self.scad",
+        "echo(\"a\");\ninclude <self.scad>\necho(\"b\");\n",
+    );
     let (program, diags, sources) = parse_file(&main, vec![]);
-    assert_eq!(lines(&diags, &sources), ["WARNING: Can't open include file 'self.scad'."]);
+    assert_eq!(
+        lines(&diags, &sources),
+        ["WARNING: Can't open include file 'self.scad'."]
+    );
     assert_eq!(program.scope.instantiations.len(), 4);
     dir.write("y.scad", "include <x.scad>\necho(\"y\");\n");
     let x = dir.write("x.scad", "include <y.scad>\necho(\"x\");\n");
     let (program, diags, sources) = parse_file(&x, vec![]);
-    assert_eq!(lines(&diags, &sources), ["WARNING: Can't open include file 'y.scad'."]);
+    assert_eq!(
+        lines(&diags, &sources),
+        ["WARNING: Can't open include file 'y.scad'."]
+    );
     assert_eq!(program.scope.instantiations.len(), 3);
 }
 
@@ -122,7 +142,10 @@ fn include_cycles_are_refused_like_openscad() {
 fn long_include_chains_stop_with_an_error() {
     let dir = TempDir::new();
     for i in 0..120 {
-        dir.write(&format!("f{i}.scad"), &format!("include <f{}.scad>\n", i + 1));
+        dir.write(
+            &format!("f{i}.scad"),
+            &format!("include <f{}.scad>\n", i + 1),
+        );
     }
     let (_, diags, _) = parse_file(&dir.0.join("f0.scad"), vec![]);
     assert_eq!(diags.len(), 1, "{diags:?}");
@@ -147,7 +170,10 @@ fn reassignment_warnings_across_included_files() {
     assert_eq!(sources.locate(z.span), ("b.scad", 1, 1));
     // The same file included twice: lines differ, so it warns; the relative path is shown.
     dir.write("sub/i2.scad", "w=1;\n\nw=2;\n");
-    let c = dir.write("c.scad", "include <sub/i2.scad>\ninclude <sub/i2.scad>\nw=3;\n");
+    let c = dir.write(
+        "c.scad",
+        "include <sub/i2.scad>\ninclude <sub/i2.scad>\nw=3;\n",
+    );
     let (_, diags, _) = parse_file(&c, vec![]);
     let msgs: Vec<&str> = diags.iter().map(|d| d.message.as_str()).collect();
     assert_eq!(
@@ -164,13 +190,21 @@ fn reassignment_warnings_across_included_files() {
 fn used_libraries_are_parsed_once_and_cached() {
     let dir = TempDir::new();
     dir.write("lib/c.scad", "function c() = 1;\n");
-    dir.write("lib/a.scad", "use <c.scad>\nfunction a() = 2;\nq = 1;\nq = 2;\n");
+    dir.write(
+        "lib/a.scad",
+        "use <c.scad>\nfunction a() = 2;\nq = 1;\nq = 2;\n",
+    );
     dir.write("lib/b.scad", "use <c.scad>\nmodule b() cube();\n");
-    let main = dir.write("main.scad", "use <lib/a.scad>\nuse <lib/b.scad>\nuse <lib/a.scad>\nb();\n");
+    let main = dir.write(
+        "main.scad",
+        "use <lib/a.scad>\nuse <lib/b.scad>\nuse <lib/a.scad>\nb();\n",
+    );
     let (program, diags, sources) = parse_file(&main, vec![]);
     assert_eq!(
         lines(&diags, &sources),
-        ["WARNING: q was assigned on line 3 of \"lib/a.scad\" but was overwritten in file lib/a.scad, line 4"]
+        [
+            "WARNING: q was assigned on line 3 of \"lib/a.scad\" but was overwritten in file lib/a.scad, line 4"
+        ]
     );
     assert_eq!(program.uses.len(), 2);
     let (a, b) = (&program.uses[0], &program.uses[1]);
@@ -199,6 +233,9 @@ fn errors_in_used_libraries_are_reported_in_their_file() {
     let main = dir.write("m.scad", "use <bad.scad>\necho(1);\n");
     let (program, diags, sources) = parse_file(&main, vec![]);
     assert_eq!(diags.len(), 1);
-    assert_eq!(lines(&diags, &sources), ["ERROR: syntax error in file bad.scad, line 1"]);
+    assert_eq!(
+        lines(&diags, &sources),
+        ["ERROR: syntax error in file bad.scad, line 1"]
+    );
     assert_eq!(program.scope.instantiations.len(), 1);
 }

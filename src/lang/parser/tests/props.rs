@@ -60,7 +60,9 @@ impl Gen {
             }
             3 => {
                 let parts = ["a", "\\", "\"", "\n", "\t", "\r", "é", "😀", " ", "\u{1}"];
-                let s: String = (0..self.below(4)).map(|_| parts[self.below(parts.len() as u64) as usize]).collect();
+                let s: String = (0..self.below(4))
+                    .map(|_| parts[self.below(parts.len() as u64) as usize])
+                    .collect();
                 ExprKind::Str(Rc::from(s))
             }
             _ => ExprKind::Var(self.name()),
@@ -119,14 +121,28 @@ impl Gen {
                 let op = ops[self.below(ops.len() as u64) as usize];
                 ExprKind::Binary(op, b(self.expr(d, OPERAND)), b(self.expr(d, OPERAND)))
             }
-            3 => ExprKind::Binary(BinaryOp::Pow, b(self.expr(d, OPERAND | NO_PREFIX)), b(self.expr(d, OPERAND))),
-            4 => ExprKind::Ternary(b(self.expr(d, OPERAND)), b(self.expr(d, ANY)), b(self.expr(d, ANY))),
+            3 => ExprKind::Binary(
+                BinaryOp::Pow,
+                b(self.expr(d, OPERAND | NO_PREFIX)),
+                b(self.expr(d, OPERAND)),
+            ),
+            4 => ExprKind::Ternary(
+                b(self.expr(d, OPERAND)),
+                b(self.expr(d, ANY)),
+                b(self.expr(d, ANY)),
+            ),
             5 => ExprKind::Call {
                 callee: b(self.expr(d, ANY)),
                 args: self.args(d),
             },
-            6 => ExprKind::Index(b(self.expr(d, OPERAND | (pos & NO_PREFIX))), b(self.expr(d, ANY))),
-            7 => ExprKind::Member(b(self.expr(d, OPERAND | NO_NUMBER | (pos & NO_PREFIX))), self.name()),
+            6 => ExprKind::Index(
+                b(self.expr(d, OPERAND | (pos & NO_PREFIX))),
+                b(self.expr(d, ANY)),
+            ),
+            7 => ExprKind::Member(
+                b(self.expr(d, OPERAND | NO_NUMBER | (pos & NO_PREFIX))),
+                self.name(),
+            ),
             8 => ExprKind::Range {
                 begin: b(self.expr(d, ANY)),
                 step: (self.below(2) == 0).then(|| b(self.expr(d, ANY))),
@@ -135,8 +151,14 @@ impl Gen {
             9 => ExprKind::Vector((0..self.below(4)).map(|_| self.element(d)).collect()),
             10 | 11 if pos == ANY => match self.below(4) {
                 0 => ExprKind::Let(self.args(d), b(self.expr(d, ANY))),
-                1 => ExprKind::Assert(self.args(d), (self.below(2) == 0).then(|| b(self.expr(d, ANY)))),
-                2 => ExprKind::Echo(self.args(d), (self.below(2) == 0).then(|| b(self.expr(d, ANY)))),
+                1 => ExprKind::Assert(
+                    self.args(d),
+                    (self.below(2) == 0).then(|| b(self.expr(d, ANY))),
+                ),
+                2 => ExprKind::Echo(
+                    self.args(d),
+                    (self.below(2) == 0).then(|| b(self.expr(d, ANY))),
+                ),
                 _ => {
                     let params = (0..self.below(3))
                         .map(|_| Parameter {
