@@ -482,13 +482,13 @@ impl Evaluator<'_> {
     fn linear_extrude(&mut self, a: &[ArgValue], span: Span) -> NodeKind {
         // `h` as an alias of `height` came after 2021.01.
         let height = num(pick(a, "height", 0)).unwrap_or(100.0).max(0.0);
-        if let Some(v) = finite3(vec23(pick(a, "v", usize::MAX), 0.0)) {
-            if v[0] != 0.0 || v[1] != 0.0 || v[2] <= 0.0 {
-                self.warn(
-                    "linear_extrude(v=...) along a direction other than +Z is not supported; extruding along +Z",
-                    span,
-                );
-            }
+        let v = finite3(vec23(pick(a, "v", usize::MAX), 0.0));
+        if v.is_some_and(|v| v[0] != 0.0 || v[1] != 0.0 || v[2] <= 0.0) {
+            self.warn(
+                "linear_extrude(v=...) along a direction other than +Z is not supported; extruding along +Z",
+                span,
+            );
+        }
         }
         let scale = match pick(a, "scale", usize::MAX) {
             Some(Value::Number(s)) => [*s; 2],
