@@ -9,10 +9,11 @@
 //! token stream; `parser/files.rs` finds, loads and caches included and used files.
 //! It produces syntax only: it knows nothing of values, evaluation or geometry.
 //!
-//! Limits: nesting (of brackets, blocks, prefix operators and of the syntax tree itself) is
-//! capped at [`MAX_DEPTH`] levels, after which parsing stops with "nesting too deep"; after
-//! [`MAX_ERRORS`] errors it stops too. Recursion is bounded by these, and every loop over
-//! tokens consumes at least one token, so any input ends quickly without exhausting the stack.
+//! Limits: nesting (brackets, blocks, prefix operators, chained instantiations) is capped at
+//! [`MAX_DEPTH`] levels and expression trees at [`MAX_HEIGHT`], after which parsing stops
+//! with "nesting too deep"; after [`MAX_ERRORS`] errors it stops too. Recursion is bounded by
+//! these (a few KiB of stack per level in optimized builds, about 10 KiB unoptimized), and
+//! every loop over tokens consumes at least one token, so any input ends quickly.
 
 mod cursor;
 mod expr;
@@ -44,8 +45,12 @@ pub struct ParseOutput {
     pub diagnostics: Vec<super::diag::Diagnostic>,
 }
 
-/// Deepest nesting accepted (brackets, blocks, prefix operators, syntax-tree height).
+/// Deepest nesting accepted: brackets, blocks, prefix operators, chained instantiations
+/// and the like (the parser's recursion).
 pub const MAX_DEPTH: u32 = 1000;
+/// Tallest expression tree accepted (long operator chains are read in a loop, but every
+/// later walk of the tree is recursive).
+pub const MAX_HEIGHT: u32 = 10_000;
 /// The parser gives up on a file after this many errors.
 pub const MAX_ERRORS: usize = 20;
 
@@ -269,9 +274,14 @@ impl<'p, 'a> Parser<'p, 'a> {
     fn too_deep(&mut self) -> Fail {
         if !self.aborted {
             let span = self.span();
+            let label = if self.depth >= MAX_DEPTH {
+                format!("more than {MAX_DEPTH} levels of nesting here")
+            } else {
+                format!("the expression is more than {MAX_HEIGHT} operations deep here")
+            };
             self.report(
                 Diagnostic::error("nesting too deep", Some(span))
-                    .with_label(format!("more than {MAX_DEPTH} levels of nesting here"))
+                    .with_label(label)
                     .with_help(
                         "split the expression or block into smaller parts (intermediate variables, \
                          functions or modules); parsing stopped",

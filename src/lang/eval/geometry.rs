@@ -489,7 +489,6 @@ impl Evaluator<'_> {
                 span,
             );
         }
-        }
         let scale = match pick(a, "scale", usize::MAX) {
             Some(Value::Number(s)) => [*s; 2],
             v => vec_n::<2>(v).unwrap_or([1.0; 2]),

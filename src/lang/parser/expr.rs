@@ -6,12 +6,12 @@
 //! climbing, so a bracket level costs a handful of stack frames whatever the operators.
 //!
 //! Every expression comes back with the height of its tree, which is capped at
-//! [`MAX_DEPTH`](super::MAX_DEPTH) so that long operator chains (`1+1+1+…`) cannot build a
-//! tree too deep to walk. Unary minus applied to a number literal folds into the literal
+//! [`MAX_HEIGHT`](super::MAX_HEIGHT) so that long operator chains (`1+1+1+…`), which the
+//! parser reads in a loop, cannot build a tree too deep to walk recursively. Unary minus applied to a number literal folds into the literal
 //! (once: `- -5` stays a negation, so it prints as OpenSCAD 2021.01 prints it); unary plus
 //! disappears, as in OpenSCAD's parser.
 
-use super::{MAX_DEPTH, PResult, Parser};
+use super::{MAX_HEIGHT, PResult, Parser};
 use crate::lang::ast::{Argument, BinaryOp, Expr, ExprKind, FunctionLit, Parameter, UnaryOp};
 use crate::lang::lexer::TokenKind as T;
 use crate::span::Span;
@@ -90,7 +90,7 @@ fn starts_lc(k: &T) -> bool {
 
 impl Parser<'_, '_> {
     fn mk(&mut self, kind: ExprKind, span: Span, h: u32) -> PResult<E> {
-        if h > MAX_DEPTH {
+        if h > MAX_HEIGHT {
             return Err(self.too_deep());
         }
         Ok(E {
@@ -360,15 +360,17 @@ impl Parser<'_, '_> {
     /// A vector element: a list-comprehension element (optionally in parentheses) or an
     /// expression.
     fn element(&mut self) -> PResult<E> {
-        self.enter()?;
         let paren_lc = self.at(&T::LParen) && starts_lc(self.kind_at(1));
+        if !(paren_lc || starts_lc(self.kind())) {
+            return self.expr();
+        }
+        self.enter()?;
         let r = match self.kind() {
             T::For => self.lc_for(),
             T::Each => self.lc_each(),
             T::If => self.lc_if(),
             T::Let => self.let_element(),
-            T::LParen if paren_lc => self.paren_element(),
-            _ => self.expr(),
+            _ => self.paren_element(),
         };
         self.leave();
         r

@@ -169,7 +169,7 @@ impl Parser<'_, '_> {
                 self.bump();
                 Ok(())
             }
-            T::LBrace => self.block(sb, mode),
+            T::LBrace => self.block(sb, mode, true),
             T::Use(_) if mode == Mode::Top => {
                 self.use_statement();
                 Ok(())
@@ -203,13 +203,18 @@ impl Parser<'_, '_> {
         }
     }
 
-    /// `{ statements }`, adding to the current scope.
-    fn block(&mut self, sb: &mut ScopeBuilder, mode: Mode) -> PResult<()> {
+    /// `{ statements }`, adding to the current scope; `nested` counts a level of nesting
+    /// (a child block does not: its instantiation did).
+    fn block(&mut self, sb: &mut ScopeBuilder, mode: Mode, nested: bool) -> PResult<()> {
         let open = self.bump().span;
-        self.enter()?;
+        if nested {
+            self.enter()?;
+        }
         let inner = if mode == Mode::Top { Mode::Body } else { mode };
         self.statements(sb, inner);
-        self.leave();
+        if nested {
+            self.leave();
+        }
         if self.at(&T::RBrace) {
             self.bump();
             return Ok(());
@@ -326,10 +331,14 @@ impl Parser<'_, '_> {
         let (params, _) = self.parameters()?;
         self.expect(&T::RParen)?;
         let mut body = ScopeBuilder::default();
-        self.enter()?;
-        let r = self.statement(&mut body, Mode::Body);
-        self.leave();
-        r?;
+        if self.at(&T::LBrace) {
+            self.block(&mut body, Mode::Body, false)?;
+        } else {
+            self.enter()?;
+            let r = self.statement(&mut body, Mode::Body);
+            self.leave();
+            r?;
+        }
         sb.add_module(ModuleDef {
             name,
             params,
@@ -470,7 +479,7 @@ impl Parser<'_, '_> {
             T::Semi => {
                 self.bump();
             }
-            T::LBrace => self.block(&mut sb, Mode::Child)?,
+            T::LBrace => self.block(&mut sb, Mode::Child, false)?,
             // Most likely a forgotten `;` before the next statement.
             T::Ident(_) if assign => self.missing_child_semi()?,
             T::Module | T::Function | T::Eof | T::RBrace | T::Use(_) | T::Eot => {

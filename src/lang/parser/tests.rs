@@ -506,10 +506,11 @@ fn errors_are_capped() {
     assert!(ds.last().unwrap().message.contains("too many errors"));
 }
 
-/// Runs `f` on a thread with a deliberately small stack (the parser must not need more).
-fn on_small_stack(f: impl FnOnce() + Send + 'static) {
+/// Runs `f` on a thread with a bounded stack: the parser's recursion is bounded by the
+/// nesting limit, about 10 KiB per level even unoptimized.
+fn on_bounded_stack(f: impl FnOnce() + Send + 'static) {
     std::thread::Builder::new()
-        .stack_size(4 << 20)
+        .stack_size(32 << 20)
         .spawn(f)
         .unwrap()
         .join()
@@ -518,7 +519,7 @@ fn on_small_stack(f: impl FnOnce() + Send + 'static) {
 
 #[test]
 fn deep_nesting_fails_cleanly_and_quickly() {
-    on_small_stack(|| {
+    on_bounded_stack(|| {
         let n = 100_000;
         let cases = [
             format!("x = {}1{};", "(".repeat(n), ")".repeat(n)),
@@ -529,12 +530,16 @@ fn deep_nesting_fails_cleanly_and_quickly() {
             format!("x = 1{};", "+1".repeat(n)),
             format!("x = f{};", "(1)".repeat(n)),
             format!("x = v{};", "[0]".repeat(n)),
+            format!("x = v{};", ".a".repeat(n)),
             format!("x = [{}1];", "each ".repeat(n)),
             format!("x = {}1;", "let(a=1) ".repeat(n)),
+            format!("x = {}1;", "1 ? 2 : ".repeat(n)),
             format!("{}{}", "{".repeat(n), "}".repeat(n)),
             format!("{}cube();", "translate() ".repeat(n)),
+            format!("{}cube();", "translate() {".repeat(n)),
             format!("{}cube();", "if (1) ".repeat(n)),
             format!("{}cube();", "module m() ".repeat(n)),
+            format!("{}", "module m() {".repeat(n)),
             format!("x = {}", "(".repeat(n)),
         ];
         for src in cases {
@@ -549,14 +554,21 @@ fn deep_nesting_fails_cleanly_and_quickly() {
             assert_eq!(ds[0].message, "nesting too deep", "{:?}", &src[..20]);
             assert!(ds[0].help.is_some());
         }
-        // Up to the limit is fine.
-        let k = MAX_DEPTH as usize - 10;
-        let src = format!("x = {}1{};", "(".repeat(k), ")".repeat(k));
-        assert!(errors(&src).is_empty());
-        let src = format!("x = {}1;", "-x".repeat(k / 2));
-        assert!(errors(&src).is_empty());
-        let src = format!("x = 1{};", "+1".repeat(k));
-        assert!(errors(&src).is_empty());
+        // Up to the limits is fine.
+        let k = MAX_DEPTH as usize - 5;
+        let fine = [
+            format!("x = {}1{};", "(".repeat(k), ")".repeat(k)),
+            format!("x = {}1{};", "[".repeat(k), "]".repeat(k)),
+            format!("x = {}1{};", "f(".repeat(k), ")".repeat(k)),
+            format!("x = {}1;", "-".repeat(k)),
+            format!("{}{}", "{".repeat(k), "}".repeat(k)),
+            format!("{}cube();{}", "translate() {".repeat(k), "}".repeat(k)),
+            format!("{}cube();{}", "module m() {".repeat(k), "}".repeat(k)),
+            format!("x = 1{};", "+1".repeat(super::MAX_HEIGHT as usize - 5)),
+        ];
+        for src in fine {
+            assert!(errors(&src).is_empty(), "{:?}", &src[..20]);
+        }
     });
 }
 
