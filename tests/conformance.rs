@@ -122,6 +122,27 @@ fn corpus_matches_openscad() {
 }
 
 #[test]
+fn bundled_models_match_openscad() {
+    let out = scratch_dir("models");
+    let mut passed = 0;
+    let mut failures = Vec::new();
+    let fixtures = root().join("fixtures/openscad/models");
+    for program in scad_files(&root().join("models")) {
+        let name = stem(&program);
+        match check_program(&program, &Fixture::new(&fixtures, &name), &out, &name) {
+            Ok(()) => passed += 1,
+            Err(why) => failures.push((format!("models/{name}.scad"), why)),
+        }
+    }
+    let _ = std::fs::remove_dir_all(&out);
+    assert!(
+        passed + failures.len() >= 3,
+        "models/ holds at least the three bundled models"
+    );
+    report("bundled models", passed, &failures);
+}
+
+#[test]
 fn unsupported_constructs_are_errors() {
     let dir = root().join("tests/unsupported");
     let programs = scad_files(&dir);

@@ -331,14 +331,14 @@ impl Parser<'_, '_> {
         let (params, _) = self.parameters()?;
         self.expect(&T::RParen)?;
         let mut body = ScopeBuilder::default();
-        if self.at(&T::LBrace) {
-            self.block(&mut body, Mode::Body, false)?;
+        self.enter()?;
+        let r = if self.at(&T::LBrace) {
+            self.block(&mut body, Mode::Body, false)
         } else {
-            self.enter()?;
-            let r = self.statement(&mut body, Mode::Body);
-            self.leave();
-            r?;
-        }
+            self.statement(&mut body, Mode::Body)
+        };
+        self.leave();
+        r?;
         sb.add_module(ModuleDef {
             name,
             params,
