@@ -15,3 +15,4 @@ pub mod io;
 pub mod lang;
 pub mod numfmt;
 pub mod span;
+pub mod trace;
