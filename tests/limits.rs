@@ -9,6 +9,13 @@
 //! *succeed*. Also checked here: a syntax error's caret sits under the right column, and two
 //! syntax errors in one file are both reported.
 //!
+//! Beyond the issue's list: recursion through default arguments, values nested 2,000,000
+//! deep (built by tail recursion, which no syntax limit bounds), values that double until
+//! memory runs out (run under `ulimit -v`), and an echo flood that must not hide the error
+//! after it. The deep values and the memory floods run only through the command line;
+//! every other case runs the command line first. Either way a crash fails one test instead
+//! of aborting the whole test binary.
+//!
 //! There are no timing assertions (speed belongs in `benches/lang.rs`), but a run that takes
 //! longer than [`CLI_TIMEOUT`] is killed and counted as a hang.
 
@@ -182,8 +189,14 @@ fn expect_cli_error(name: &str, bytes: &[u8], needle: &str, loc: &str) -> Cli {
 /// The command line runs first: in a child process, a crash (stack overflow) is a failed
 /// assertion here instead of an abort of the whole test binary.
 fn check_error(name: &str, text: &str, needle: &str) -> String {
+    check_error_with(name, text, needle, &LoadOptions::default())
+}
+
+/// [`check_error`], with the library run under `options` (the command line keeps the
+/// defaults).
+fn check_error_with(name: &str, text: &str, needle: &str, options: &LoadOptions) -> String {
     let run = expect_cli_error(name, text.as_bytes(), needle, &format!("{name}:"));
-    let model = load(name, text);
+    let model = load_source(Path::new(name), text.to_string(), options);
     let first = expect_error(&model, needle);
     let loc = location(&model, first);
     assert!(
@@ -489,7 +502,7 @@ fn for_loop_of_a_huge_range() {
 fn nested_for_loops_multiply_into_the_node_limit() {
     // Each loop is under the limit, but together they would build 10^10 nodes.
     let text = "for (i = [0:99999], j = [0:99999]) cube(1);\n";
-    check_error("for_nested.scad", text, "nodes");
+    check_node_limit("for_nested.scad", text);
 }
 
 #[test]
@@ -526,12 +539,20 @@ fn children_with_a_huge_range() {
 // children() floods and tree size
 // ---------------------------------------------------------------------------------------------
 
+/// Tree-size floods: the command line meets the default limit (5,000,000 nodes); the
+/// library run meets a small one, which is quicker and takes the same path.
+fn check_node_limit(name: &str, text: &str) {
+    let mut options = LoadOptions::default();
+    options.eval.max_nodes = 20_000;
+    check_error_with(name, text, "nodes", &options);
+}
+
 #[test]
 fn children_flood_doubling() {
     // Every level instantiates its children twice: 2^40 cubes, stopped by the tree-size limit.
     let text = "module dup(n) { if (n > 0) dup(n - 1) { children(); children(); } else children(); }\n\
                 dup(40) cube(1);\n";
-    check_error("children_flood.scad", text, "nodes");
+    check_node_limit("children_flood.scad", text);
 }
 
 #[test]
@@ -539,13 +560,98 @@ fn children_flood_by_repeated_index() {
     // `children([0, 0, ...])` repeats a child; nested, the copies multiply.
     let zeros = vec!["0"; 1000].join(",");
     let text = format!("module rep() children([{zeros}]);\nrep() rep() rep() cube(1);\n");
-    check_error("children_index_flood.scad", &text, "nodes");
+    check_node_limit("children_index_flood.scad", &text);
 }
 
 #[test]
 fn geometry_flood_from_loops() {
     let text = "for (i = [0:999], j = [0:999], k = [0:999]) cube(1);\n";
-    check_error("loop_flood.scad", text, "nodes");
+    check_node_limit("loop_flood.scad", text);
+}
+
+#[test]
+fn echo_flood_keeps_the_error() {
+    // Messages are capped (an echo flood is cut short), but the error that ends the run must
+    // still be reported, with its location.
+    let text = "for (i = [0:100100]) echo(i);\nassert(false);\n";
+    let loc = check_error("echo_flood.scad", text, "Assertion 'false' failed");
+    assert_eq!(loc, "echo_flood.scad:2:1");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Memory floods: values that double or multiply must hit a limit, not exhaust memory.
+// ---------------------------------------------------------------------------------------------
+
+/// Address space allowed to a `csgkit` run in [`memory_floods`] (includes the 1 GiB
+/// evaluation stack, which is reserved, not used).
+const MEMORY_CAP_KB: u64 = 5 * 1024 * 1024;
+
+/// Runs `csgkit tree` on `text` under `ulimit -v`: running out of memory aborts (a signal)
+/// instead of swapping the machine to a halt.
+fn cli_capped(name: &str, text: &str) -> Cli {
+    let dir = scratch();
+    let model = dir.join(name);
+    std::fs::write(&model, text).expect("write model");
+    let output = Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -v {MEMORY_CAP_KB} && exec \"$0\" tree \"$1\" --format csg -o /dev/null"
+        ))
+        .arg(env!("CARGO_BIN_EXE_csgkit"))
+        .arg(&model)
+        .stdin(Stdio::null())
+        .output()
+        .expect("run csgkit under sh");
+    let mut stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+    if output.status.code().is_none() {
+        stderr.push_str(&format!(
+            "\n[csgkit ended by a signal: {}]\n",
+            output.status
+        ));
+    }
+    Cli {
+        code: output.status.code(),
+        stderr,
+    }
+}
+
+#[test]
+#[cfg(unix)]
+fn memory_floods() {
+    // `concat` and `str` double their result on every tail call: 2^40 elements or bytes.
+    // A list comprehension builds a million copies of a 1,000-element list: 10^9 elements,
+    // while each single vector stays under the per-vector limit.
+    let floods = [
+        (
+            "flood_concat.scad",
+            "function d(n, a = [1]) = n <= 0 ? a : d(n - 1, concat(a, a));\necho(len(d(40)));\n",
+        ),
+        (
+            "flood_str.scad",
+            "function d(n, a = \"ab\") = n <= 0 ? a : d(n - 1, str(a, a));\necho(len(d(40)));\n",
+        ),
+        (
+            "flood_copies.scad",
+            "x = [for (i = [0:999]) i];\ny = [for (i = [0:999998]) [each x]];\necho(len(y));\n",
+        ),
+    ];
+    let mut failures = Vec::new();
+    for (name, text) in floods {
+        let run = cli_capped(name, text);
+        let located = run.stderr.contains(&format!("{name}:"));
+        if run.code != Some(1) || !located {
+            failures.push(format!(
+                "{name} (want exit code 1 and a located error, got {:?}):\n{}",
+                run.code,
+                shorten(&run.stderr)
+            ));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "memory floods:\n{}",
+        failures.join("\n")
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -605,6 +711,7 @@ fn check_noise(name: &str, bytes: &[u8]) {
         run.stderr.contains(&first.message),
         "{name}: stderr lacks the message:\n{excerpt}"
     );
+    let _ = std::fs::remove_file(&path);
 }
 
 #[test]

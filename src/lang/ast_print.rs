@@ -16,76 +16,153 @@ use std::fmt::{self, Write as _};
 
 impl fmt::Display for Expr {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        use ExprKind::*;
-        match &self.kind {
-            Undef => f.write_str("undef"),
-            Bool(b) => f.write_str(if *b { "true" } else { "false" }),
-            Number(n) => write_number(f, *n),
-            Str(s) => write_string(f, s),
-            Var(name) => f.write_str(name),
-            Range { begin, step, end } => match step {
-                Some(step) => write!(f, "[{begin} : {step} : {end}]"),
-                None => write!(f, "[{begin} : {end}]"),
-            },
-            Vector(items) => {
-                f.write_char('[')?;
-                for (i, item) in items.iter().enumerate() {
-                    if i > 0 {
-                        f.write_str(", ")?;
-                    }
-                    write!(f, "{item}")?;
-                }
-                f.write_char(']')
+        print(self, f)
+    }
+}
+
+/// The printer. Children are printed by calling it directly (not through `write!`), which
+/// keeps the stack per tree level small: a tree of the parser's maximum height prints on
+/// an ordinary thread.
+fn print(e: &Expr, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+    use ExprKind::*;
+    match &e.kind {
+        Undef => f.write_str("undef"),
+        Bool(b) => f.write_str(if *b { "true" } else { "false" }),
+        Number(n) => write_number(f, *n),
+        Str(s) => write_string(f, s),
+        Var(name) => f.write_str(name),
+        Range { begin, step, end } => {
+            f.write_char('[')?;
+            print(begin, f)?;
+            if let Some(step) = step {
+                f.write_str(" : ")?;
+                print(step, f)?;
             }
-            Unary(op, e) => {
-                let sign = match op {
-                    UnaryOp::Neg => "-",
-                    UnaryOp::Plus => "",
-                    UnaryOp::Not => "!",
-                    UnaryOp::BitNot => "~",
-                };
-                write!(f, "{sign}{e}")
-            }
-            Binary(op, l, r) => write!(f, "({l} {} {r})", binary_op(*op)),
-            Ternary(c, t, e) => write!(f, "({c} ? {t} : {e})"),
-            Call { callee, args } => {
-                match &callee.kind {
-                    Var(name) => f.write_str(name)?,
-                    _ => write!(f, "({callee})")?,
+            f.write_str(" : ")?;
+            print(end, f)?;
+            f.write_char(']')
+        }
+        Vector(items) => {
+            f.write_char('[')?;
+            for (i, item) in items.iter().enumerate() {
+                if i > 0 {
+                    f.write_str(", ")?;
                 }
-                write!(f, "({})", Args(args))
+                print(item, f)?;
             }
-            Index(e, i) => write!(f, "{e}[{i}]"),
-            Member(e, name) => write!(f, "{e}.{name}"),
-            Let(args, body) => write!(f, "let({}) {body}", Args(args)),
-            Assert(args, body) => write_tail(f, "assert", args, body.as_deref()),
-            Echo(args, body) => write_tail(f, "echo", args, body.as_deref()),
-            FunctionLit(lit) => write!(f, "{}", FunctionLitDisplay(lit)),
-            LcFor(args, body) => {
-                for a in args.iter() {
-                    write!(f, "for({}) (", Arg(a))?;
-                }
-                write!(f, "{body}")?;
-                for _ in args.iter() {
+            f.write_char(']')
+        }
+        Unary(op, e) => {
+            f.write_str(match op {
+                UnaryOp::Neg => "-",
+                UnaryOp::Plus => "",
+                UnaryOp::Not => "!",
+                UnaryOp::BitNot => "~",
+            })?;
+            print(e, f)
+        }
+        Binary(op, l, r) => {
+            f.write_char('(')?;
+            print(l, f)?;
+            f.write_char(' ')?;
+            f.write_str(binary_op(*op))?;
+            f.write_char(' ')?;
+            print(r, f)?;
+            f.write_char(')')
+        }
+        Ternary(c, t, e) => {
+            f.write_char('(')?;
+            print(c, f)?;
+            f.write_str(" ? ")?;
+            print(t, f)?;
+            f.write_str(" : ")?;
+            print(e, f)?;
+            f.write_char(')')
+        }
+        Call { callee, args } => {
+            match &callee.kind {
+                Var(name) => f.write_str(name)?,
+                _ => {
+                    f.write_char('(')?;
+                    print(callee, f)?;
                     f.write_char(')')?;
                 }
-                Ok(())
             }
-            LcForC {
-                init,
-                cond,
-                update,
-                body,
-            } => write!(f, "for({};{cond};{}) {body}", Args(init), Args(update)),
-            LcEach(e) => write!(f, "each ({e})"),
-            LcIf(c, t, e) => {
-                write!(f, "if({c}) ({t})")?;
-                match e {
-                    Some(e) => write!(f, " else ({e})"),
-                    None => Ok(()),
-                }
+            f.write_char('(')?;
+            print_args(args, f)?;
+            f.write_char(')')
+        }
+        Index(e, i) => {
+            print(e, f)?;
+            f.write_char('[')?;
+            print(i, f)?;
+            f.write_char(']')
+        }
+        Member(e, name) => {
+            print(e, f)?;
+            f.write_char('.')?;
+            f.write_str(name)
+        }
+        Let(args, body) => {
+            f.write_str("let(")?;
+            print_args(args, f)?;
+            f.write_str(") ")?;
+            print(body, f)
+        }
+        Assert(args, body) => write_tail(f, "assert", args, body.as_deref()),
+        Echo(args, body) => write_tail(f, "echo", args, body.as_deref()),
+        FunctionLit(lit) => print_function(lit, f),
+        LcFor(args, body) => {
+            for a in args.iter() {
+                f.write_str("for(")?;
+                print_arg(a, f)?;
+                f.write_str(") (")?;
             }
-            LcLet(args, body) => write!(f, "let({}) ({body})", Args(args)),
+            print(body, f)?;
+            for _ in args.iter() {
+                f.write_char(')')?;
+            }
+            Ok(())
+        }
+        LcForC {
+            init,
+            cond,
+            update,
+            body,
+        } => {
+            f.write_str("for(")?;
+            print_args(init, f)?;
+            f.write_char(';')?;
+            print(cond, f)?;
+            f.write_char(';')?;
+            print_args(update, f)?;
+            f.write_str(") ")?;
+            print(body, f)
+        }
+        LcEach(e) => {
+            f.write_str("each (")?;
+            print(e, f)?;
+            f.write_char(')')
+        }
+        LcIf(c, t, e) => {
+            f.write_str("if(")?;
+            print(c, f)?;
+            f.write_str(") (")?;
+            print(t, f)?;
+            f.write_char(')')?;
+            if let Some(e) = e {
+                f.write_str(" else (")?;
+                print(e, f)?;
+                f.write_char(')')?;
+            }
+            Ok(())
+        }
+        LcLet(args, body) => {
+            f.write_str("let(")?;
+            print_args(args, f)?;
+            f.write_str(") (")?;
+            print(body, f)?;
+            f.write_char(')')
         }
     }
 }
@@ -121,9 +198,15 @@ fn write_tail(
     args: &[Argument],
     body: Option<&Expr>,
 ) -> fmt::Result {
-    write!(f, "{word}({})", Args(args))?;
+    f.write_str(word)?;
+    f.write_char('(')?;
+    print_args(args, f)?;
+    f.write_char(')')?;
     match body {
-        Some(b) => write!(f, " {b}"),
+        Some(b) => {
+            f.write_char(' ')?;
+            print(b, f)
+        }
         None => Ok(()),
     }
 }
@@ -153,57 +236,43 @@ fn write_string(f: &mut fmt::Formatter<'_>, s: &str) -> fmt::Result {
     f.write_char('"')
 }
 
-/// A parameter list: `x, y = 1`.
-pub(crate) struct Params<'a>(pub &'a [Parameter]);
-
-impl fmt::Display for Params<'_> {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for (i, p) in self.0.iter().enumerate() {
-            if i > 0 {
-                f.write_str(", ")?;
-            }
-            f.write_str(&p.name)?;
-            if let Some(d) = &p.default {
-                write!(f, " = {d}")?;
-            }
+fn print_params(params: &[Parameter], f: &mut fmt::Formatter<'_>) -> fmt::Result {
+    for (i, p) in params.iter().enumerate() {
+        if i > 0 {
+            f.write_str(", ")?;
         }
-        Ok(())
-    }
-}
-
-/// An argument list: `1, b = 2`.
-pub(crate) struct Args<'a>(pub &'a [Argument]);
-
-impl fmt::Display for Args<'_> {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for (i, a) in self.0.iter().enumerate() {
-            if i > 0 {
-                f.write_str(", ")?;
-            }
-            write!(f, "{}", Arg(a))?;
-        }
-        Ok(())
-    }
-}
-
-struct Arg<'a>(&'a Argument);
-
-impl fmt::Display for Arg<'_> {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match &self.0.name {
-            Some(name) => write!(f, "{name} = {}", self.0.value),
-            None => write!(f, "{}", self.0.value),
+        f.write_str(&p.name)?;
+        if let Some(d) = &p.default {
+            f.write_str(" = ")?;
+            print(d, f)?;
         }
     }
+    Ok(())
 }
 
-/// A function literal as OpenSCAD prints a function value: `function(x) (x * x)`.
-pub(crate) struct FunctionLitDisplay<'a>(pub &'a FunctionLit);
-
-impl fmt::Display for FunctionLitDisplay<'_> {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "function({}) {}", Params(&self.0.params), self.0.body)
+fn print_args(args: &[Argument], f: &mut fmt::Formatter<'_>) -> fmt::Result {
+    for (i, a) in args.iter().enumerate() {
+        if i > 0 {
+            f.write_str(", ")?;
+        }
+        print_arg(a, f)?;
     }
+    Ok(())
+}
+
+fn print_arg(a: &Argument, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+    if let Some(name) = &a.name {
+        f.write_str(name)?;
+        f.write_str(" = ")?;
+    }
+    print(&a.value, f)
+}
+
+fn print_function(lit: &FunctionLit, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+    f.write_str("function(")?;
+    print_params(&lit.params, f)?;
+    f.write_str(") ")?;
+    print(&lit.body, f)
 }
 
 #[cfg(test)]

@@ -114,7 +114,7 @@ pub fn call(
         "cross" => math::cross(&mut cx),
         "rands" => math::rands(&mut cx),
         "len" => list::len(&mut cx),
-        "concat" => list::concat(&cx),
+        "concat" => list::concat(&mut cx),
         "lookup" => list::lookup(&mut cx),
         "search" => list::search(&mut cx),
         "version" => list::version(),
@@ -125,12 +125,19 @@ pub fn call(
         "is_bool" => cx.test1(|v| matches!(v, Value::Bool(_))),
         "is_string" => cx.test1(|v| matches!(v, Value::Str(_))),
         "is_function" => cx.test1(|v| matches!(v, Value::Function(_))),
-        "str" => string::str(&cx),
+        "str" => string::str(&mut cx),
         "chr" => string::chr(&mut cx),
         "ord" => string::ord(&mut cx),
         _ => return None,
     })
 }
+
+/// Most elements a builtin (`concat`) may put in one vector.
+pub const MAX_RESULT_ELEMENTS: usize = 10_000_000;
+/// Most bytes a builtin (`str`) may put in one string.
+pub const MAX_STRING_BYTES: usize = 100_000_000;
+/// Marks a pushed message as a resource limit (an error), not a warning.
+pub const LIMIT_PREFIX: &str = "limit: ";
 
 /// One builtin call: its name, positional arguments and the warnings it gives.
 struct Call<'a> {
@@ -142,6 +149,12 @@ struct Call<'a> {
 impl Call<'_> {
     fn n(&self) -> usize {
         self.args.len()
+    }
+
+    /// A resource limit: undef, and a message the evaluator turns into an error.
+    fn limit(&mut self, text: String) -> Value {
+        self.warnings.push(format!("{LIMIT_PREFIX}{text}"));
+        Value::Undef
     }
 
     fn warn(&mut self, text: impl Into<String>) -> Value {

@@ -5,6 +5,11 @@
 //! as tokens carrying the path as written, and the parser resolves and splices them. The
 //! lexer is a pull-based state machine ([`Lexer::next_token`]), linear in the input, so the
 //! parser can stop early on hopeless input; [`tokenize`] collects everything (tests, fuzzing).
+//!
+//! Where 2021.01 and later OpenSCAD differ, it reads the union and reports as 2021.01 does:
+//! hexadecimal `0x1F`, `<< >> & | ~` and a lone `$` are accepted (later versions), while
+//! digit-leading identifiers, imprecise integers, unknown escapes and line breaks inside
+//! `<…>` pass silently (2021.01 prints no warning for them).
 
 use super::diag::Diagnostic;
 use crate::span::{FileId, Span};
@@ -76,21 +81,6 @@ pub enum TokenKind {
 }
 
 impl TokenKind {
-    /// How the token reads in an error message ("`;`", "identifier `x`", "end of file").
-    pub fn describe(&self) -> String {
-        match self {
-            TokenKind::Ident(s) => format!("identifier `{s}`"),
-            TokenKind::Number(_) => "a number".into(),
-            TokenKind::Str(_) => "a string".into(),
-            TokenKind::Include(_) => "`include`".into(),
-            TokenKind::Use(_) => "`use`".into(),
-            TokenKind::Error(c) => format!("unexpected character {}", show_char(*c)),
-            TokenKind::Eof => "end of file".into(),
-            TokenKind::Eot => "end of text (\\x03)".into(),
-            other => format!("`{}`", other.text()),
-        }
-    }
-
     /// The source text of a keyword or punctuation token (empty for the others).
     pub fn text(&self) -> &'static str {
         use TokenKind::*;
@@ -465,22 +455,10 @@ impl Lexer {
                     .with_help("the largest finite number is about 1.79769e+308");
                 self.push(diags, d);
             }
-            if best == int_len && !integer_is_exact(&text) {
-                let d = Diagnostic::warning(
-                    format!("Integer \"{text}\" cannot be represented precisely"),
-                    Some(span),
-                );
-                self.push(diags, d);
-            }
             TokenKind::Number(value)
         } else {
-            let d = Diagnostic::warning(
-                format!(
-                    "Variable names starting with digits (\"{text}\") will be removed in future releases."
-                ),
-                Some(span),
-            );
-            self.push(diags, d);
+            // OpenSCAD 2021.01 accepts digit-leading identifiers silently (later versions
+            // call them deprecated).
             TokenKind::Ident(text)
         }
     }
@@ -531,19 +509,13 @@ impl Lexer {
                     self.pos = i + 1;
                     break;
                 }
-                Some(c @ ('\n' | '\r')) => {
-                    if c == '\n' {
-                        self.newline = true;
-                    }
-                    let msg = if is_include {
-                        "new lines in 'include<>'-statement is not defined - behavior may change in the future"
-                    } else {
-                        "new lines 'use<>'-statement is not defined - behavior may change in the future"
-                    };
-                    let d = Diagnostic::warning(msg, Some(self.span(i, i + 1)));
-                    self.push(diags, d);
+                // Line breaks and tabs are dropped from the path, silently in OpenSCAD 2021.01
+                // (later versions warn about line breaks).
+                Some('\n') => {
+                    self.newline = true;
                     i += 1;
                 }
+                Some('\r') => i += 1,
                 Some('\t') => i += 1,
                 Some(c) => {
                     path.push(c);
@@ -579,7 +551,7 @@ impl Lexer {
                 }
                 // OpenSCAD drops raw line feeds inside strings (carriage returns are kept).
                 '\n' => i += 1,
-                '\\' => i = self.escape(i, &mut out, diags),
+                '\\' => i = self.escape(i, &mut out),
                 c => {
                     out.push(c);
                     i += c.len_utf8();
@@ -589,7 +561,7 @@ impl Lexer {
     }
 
     /// One escape sequence at `i` (the backslash); returns the index after it.
-    fn escape(&mut self, i: usize, out: &mut String, diags: &mut Vec<Diagnostic>) -> usize {
+    fn escape(&self, i: usize, out: &mut String) -> usize {
         let hex_run =
             |n: usize| (1..=n).all(|k| self.byte(i + 1 + k).is_some_and(|c| c.is_ascii_hexdigit()));
         match self.byte(i + 1) {
@@ -617,17 +589,9 @@ impl Lexer {
                 out.push(code_point(&self.text[i + 2..i + 8]));
                 return i + 8;
             }
-            Some(_) => {
-                // The backslash is dropped; the next character is read normally.
-                let c = self.char_at(i + 1).unwrap_or(' ');
-                let d = Diagnostic::warning(
-                    format!("Undefined escape sequence '\\{c}'"),
-                    Some(self.span(i, i + 1 + c.len_utf8())),
-                );
-                self.push(diags, d);
-                return i + 1;
-            }
-            None => return i + 1,
+            // Any other backslash is dropped and the next character read normally. OpenSCAD
+            // 2021.01 gives no warning (flex echoes the stray backslash to standard output).
+            _ => return i + 1,
         }
         i + 2
     }
@@ -638,15 +602,6 @@ fn code_point(hex: &str) -> char {
     match u32::from_str_radix(hex, 16).ok().and_then(char::from_u32) {
         Some('\0') | None => ' ',
         Some(c) => c,
-    }
-}
-
-/// Whether a decimal integer literal converts to a double exactly (OpenSCAD's check goes
-/// through `unsigned long long`, so anything beyond 2^64 warns).
-fn integer_is_exact(digits: &str) -> bool {
-    match digits.parse::<u64>() {
-        Ok(v) => (v as f64) < 18446744073709551616.0 && (v as f64) as u64 == v,
-        Err(_) => false,
     }
 }
 

@@ -12,7 +12,7 @@
 //! Limits: nesting (brackets, blocks, prefix operators, chained instantiations) is capped at
 //! [`MAX_DEPTH`] levels and expression trees at [`MAX_HEIGHT`], after which parsing stops
 //! with "nesting too deep"; after [`MAX_ERRORS`] errors it stops too. Recursion is bounded by
-//! these (a few KiB of stack per level in optimized builds, about 10 KiB unoptimized), and
+//! these (about 2 KiB of stack per level optimized, 5 KiB unoptimized), and
 //! every loop over tokens consumes at least one token, so any input ends quickly.
 
 mod cursor;
@@ -48,9 +48,11 @@ pub struct ParseOutput {
 /// Deepest nesting accepted: brackets, blocks, prefix operators, chained instantiations
 /// and the like (the parser's recursion).
 pub const MAX_DEPTH: u32 = 1000;
-/// Tallest expression tree accepted (long operator chains are read in a loop, but every
-/// later walk of the tree is recursive).
-pub const MAX_HEIGHT: u32 = 10_000;
+/// Tallest expression tree accepted. Long operator chains (`1+1+…`) are read in a loop,
+/// but every later walk of the tree (evaluation, printing, and the derived `Clone`,
+/// `PartialEq`, `Debug` and `Drop`) recurses; at this height they all fit in an ordinary
+/// 2 MiB thread stack even unoptimized.
+pub const MAX_HEIGHT: u32 = 1000;
 /// The parser gives up on a file after this many errors.
 pub const MAX_ERRORS: usize = 20;
 
@@ -218,15 +220,37 @@ impl<'p, 'a> Parser<'p, 'a> {
     }
 
     /// Reports a syntax error at the current token: `label` says what was expected.
+    #[cold]
     fn fail(&mut self, label: impl Into<String>) -> Fail {
         self.fail_help(label, None)
     }
 
+    #[cold]
+    #[inline(never)]
     fn fail_help(&mut self, label: impl Into<String>, help: Option<String>) -> Fail {
+        let span = self.span();
+        self.fail_at(span, label, help)
+    }
+
+    /// Reports a syntax error at `span`, or about the current token if it is a bad character.
+    #[cold]
+    #[inline(never)]
+    fn fail_at(&mut self, span: Span, label: impl Into<String>, help: Option<String>) -> Fail {
         if self.aborted {
             return Fail;
         }
         let t = self.tok().clone();
+        // An unterminated string or comment already took the rest of the file and was
+        // reported by the lexer; "expected ..." at the end of the file would only repeat it.
+        if t.kind == TokenKind::Eof
+            && self
+                .cur
+                .lex_diags
+                .iter()
+                .any(|(_, d)| d.is_error() && d.message.starts_with("unterminated"))
+        {
+            return Fail;
+        }
         let d = match t.kind {
             TokenKind::Error(c) => {
                 let help = if c == '\'' {
@@ -241,7 +265,7 @@ impl<'p, 'a> Parser<'p, 'a> {
                     .with_help(help)
             }
             _ => {
-                let d = Diagnostic::error("syntax error", Some(t.span)).with_label(label);
+                let d = Diagnostic::error("syntax error", Some(span)).with_label(label);
                 match help {
                     Some(h) => d.with_help(h),
                     None => d,
@@ -271,6 +295,8 @@ impl<'p, 'a> Parser<'p, 'a> {
         self.depth = self.depth.saturating_sub(1);
     }
 
+    #[cold]
+    #[inline(never)]
     fn too_deep(&mut self) -> Fail {
         if !self.aborted {
             let span = self.span();

@@ -267,6 +267,10 @@ impl Value {
     }
 
     fn write_echo(&self, out: &mut String) {
+        let Some(_nest) = NestGuard::enter() else {
+            out.push_str("...");
+            return;
+        };
         match self {
             Value::Undef => out.push_str("undef"),
             Value::Bool(b) => out.push_str(if *b { "true" } else { "false" }),
@@ -316,6 +320,9 @@ impl Value {
 /// NaN); vectors element-wise with equal length; ranges equal when both are empty or
 /// begin, step and count match; functions by identity.
 pub fn equals(a: &Value, b: &Value) -> bool {
+    let Some(_nest) = NestGuard::enter() else {
+        return false;
+    };
     match (a, b) {
         (Value::Undef, Value::Undef) => true,
         (Value::Bool(x), Value::Bool(y)) => x == y,
@@ -416,6 +423,9 @@ fn quiet(r: OpResult) -> Value {
 }
 
 fn eval_binary(op: BinaryOp, a: &Value, b: &Value) -> OpResult {
+    let Some(_nest) = NestGuard::enter() else {
+        return Err(Why::new(NESTED_TOO_DEEPLY));
+    };
     use Value::{Number as N, Vector as V};
     match op {
         BinaryOp::Add | BinaryOp::Sub => match (a, b) {
@@ -473,6 +483,9 @@ fn bitwise(op: BinaryOp, x: i64, y: i64) -> Result<i64, Why> {
 
 /// `<`, `<=`, `>`, `>=`: same-type only (OpenSCAD's comparison visitors).
 fn compare(op: BinaryOp, a: &Value, b: &Value) -> OpResult {
+    let Some(_nest) = NestGuard::enter() else {
+        return Err(Why::new(NESTED_TOO_DEEPLY));
+    };
     use Value as T;
     let by = |ord: Option<std::cmp::Ordering>| {
         use std::cmp::Ordering::*;
@@ -524,6 +537,9 @@ fn vector_less(x: &[Value], y: &[Value]) -> OpResult {
 
 /// `*` (OpenSCAD's `multiply_visitor`).
 fn multiply(a: &Value, b: &Value) -> OpResult {
+    let Some(_nest) = NestGuard::enter() else {
+        return Err(Why::new(NESTED_TOO_DEEPLY));
+    };
     use Value::{Number as N, Vector as V};
     match (a, b) {
         (N(x), N(y)) => Ok(N(x * y)),
@@ -688,6 +704,9 @@ pub fn unary(op: UnaryOp, a: &Value) -> (Value, Option<String>) {
 }
 
 fn eval_unary(op: UnaryOp, a: &Value) -> OpResult {
+    let Some(_nest) = NestGuard::enter() else {
+        return Err(Why::new(NESTED_TOO_DEEPLY));
+    };
     match (op, a) {
         (UnaryOp::Plus, _) => Ok(a.clone()),
         (UnaryOp::Not, _) => Ok(Value::Bool(!a.to_bool())),
@@ -751,6 +770,38 @@ pub fn member(a: &Value, name: &str) -> Value {
         _ => return Value::Undef,
     };
     index(a, &Value::Number(i))
+}
+
+/// Deepest nesting of vectors that operators, comparison and printing descend into;
+/// deeper values give undef (operators), `false` (equality) or `...` (printing), so that
+/// a value nested millions deep by tail recursion cannot exhaust the stack.
+pub const MAX_NESTING: u32 = 100_000;
+
+const NESTED_TOO_DEEPLY: &str = "vector nested too deeply";
+
+thread_local! {
+    static NESTING: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
+}
+
+/// One level of descent into a nested value, undone when dropped.
+struct NestGuard;
+
+impl NestGuard {
+    fn enter() -> Option<NestGuard> {
+        NESTING.with(|n| {
+            let depth = n.get();
+            (depth < MAX_NESTING).then(|| {
+                n.set(depth + 1);
+                NestGuard
+            })
+        })
+    }
+}
+
+impl Drop for NestGuard {
+    fn drop(&mut self) {
+        NESTING.with(|n| n.set(n.get() - 1));
+    }
 }
 
 #[cfg(test)]

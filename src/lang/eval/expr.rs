@@ -110,12 +110,8 @@ impl Evaluator<'_> {
                 }
                 ExprKind::Call { callee, args } => match self.resolve_callee(callee, &env)? {
                     Callee::User(f) => {
-                        let argv = self.eval_args(args, &env)?;
-                        let frame = self.bind_function(&f, argv, &env, e.span)?;
-                        for _ in 0..tail.pushed {
-                            self.dyn_stack.pop();
-                        }
-                        tail.pushed = 0;
+                        // Count the call before its arguments and defaults run: a default
+                        // may itself recurse.
                         if tail.depth_added {
                             tail_calls += 1;
                             if tail_calls > self.options.max_tail_calls {
@@ -128,6 +124,12 @@ impl Evaluator<'_> {
                                 return self.recursion_error("function", &f.name, e.span);
                             }
                         }
+                        let argv = self.eval_args(args, &env)?;
+                        let frame = self.bind_function(&f, argv, &env, e.span)?;
+                        for _ in 0..tail.pushed {
+                            self.dyn_stack.pop();
+                        }
+                        tail.pushed = 0;
                         self.dyn_stack.push(frame.clone());
                         tail.pushed = 1;
                         env = frame;
@@ -190,6 +192,7 @@ impl Evaluator<'_> {
                 for el in elems {
                     self.eval_element(el, env, &mut out)?;
                 }
+                self.count_elements(out.len(), e.span)?;
                 Value::Vector(Rc::new(out))
             }
             ExprKind::Unary(op, a) => {
@@ -503,7 +506,16 @@ impl Evaluator<'_> {
         let mut warnings = Vec::new();
         let v = functions::call(name, &named, &mut warnings).unwrap_or(Value::Undef);
         for w in warnings {
+            if let Some(limit) = w.strip_prefix(functions::LIMIT_PREFIX) {
+                return self.abort(
+                    Diagnostic::error(limit.to_string(), Some(span))
+                        .with_help("build smaller values; this limit keeps memory bounded"),
+                );
+            }
             self.warn(w, span);
+        }
+        if let Value::Vector(items) = &v {
+            self.count_elements(items.len(), span)?;
         }
         Ok(v)
     }
@@ -693,6 +705,25 @@ impl Evaluator<'_> {
             ))
             .with_help("split the loop, or use a coarser step"),
         )
+    }
+
+    /// Counts vector elements made, against the run's budget (memory stays bounded even
+    /// when each vector is small but there are very many).
+    fn count_elements(&mut self, n: usize, span: Span) -> EvalResult<()> {
+        self.elements += n as u64;
+        if self.elements > self.options.max_elements {
+            return self.abort(
+                Diagnostic::error(
+                    format!(
+                        "the model built more than {} vector elements",
+                        self.options.max_elements
+                    ),
+                    Some(span),
+                )
+                .with_help("build smaller or fewer lists; this limit keeps memory bounded"),
+            );
+        }
+        Ok(())
     }
 
     fn check_vector_len(&mut self, n: usize, span: Span) -> EvalResult<()> {

@@ -53,8 +53,10 @@ pub struct EvalOptions {
     pub max_nodes: usize,
     /// Elements of one vector built by a list comprehension.
     pub max_vector: usize,
-    /// Messages kept (echo floods are cut with a note).
+    /// Messages kept (echo floods are cut with a note; errors are always kept).
     pub max_messages: usize,
+    /// Vector elements built in one run, all vectors together.
+    pub max_elements: u64,
 }
 
 impl Default for EvalOptions {
@@ -67,8 +69,9 @@ impl Default for EvalOptions {
             max_loop: 1_000_000,
             max_tail_calls: 1_000_000,
             max_nodes: 5_000_000,
-            max_vector: 50_000_000,
+            max_vector: 10_000_000,
             max_messages: 100_000,
+            max_elements: 100_000_000,
         }
     }
 }
@@ -102,6 +105,8 @@ pub(crate) struct Evaluator<'o> {
     /// Names of the user modules being instantiated (`parent_module`, `$parent_modules`).
     module_names: Vec<Rc<str>>,
     nodes: usize,
+    /// Vector elements built so far.
+    elements: u64,
     /// The node marked `!`, if any.
     root: Option<Node>,
     root_marks: usize,
@@ -138,6 +143,7 @@ impl<'o> Evaluator<'o> {
             module_depth: 0,
             module_names: Vec::new(),
             nodes: 0,
+            elements: 0,
             root: None,
             root_marks: 0,
             failed: false,
@@ -186,7 +192,8 @@ impl<'o> Evaluator<'o> {
     }
 
     fn message(&mut self, message: Message) {
-        if self.messages.len() < self.options.max_messages {
+        let is_error = matches!(&message, Message::Diagnostic(d) if d.is_error());
+        if self.messages.len() < self.options.max_messages || is_error {
             self.messages.push(message);
         } else if self.messages.len() == self.options.max_messages {
             self.messages.push(Message::Diagnostic(Diagnostic::warning(

@@ -15,8 +15,22 @@ pub(super) fn len(cx: &mut Call) -> Value {
 }
 
 /// `concat(a, b, …)`: vectors are spliced in, anything else is one element.
-pub(super) fn concat(cx: &Call) -> Value {
-    let mut out = Vec::new();
+pub(super) fn concat(cx: &mut Call) -> Value {
+    let total: usize = cx
+        .args
+        .iter()
+        .map(|v| match v {
+            Value::Vector(items) => items.len(),
+            _ => 1,
+        })
+        .sum();
+    if total > super::MAX_RESULT_ELEMENTS {
+        return cx.limit(format!(
+            "concat() would make a vector of {total} elements, more than the limit of {}",
+            super::MAX_RESULT_ELEMENTS
+        ));
+    }
+    let mut out = Vec::with_capacity(total);
     for v in cx.args {
         match v {
             Value::Vector(items) => out.extend(items.iter().cloned()),

@@ -4,10 +4,16 @@ use super::{Call, to_c_uint};
 use crate::lang::value::{RangeValue, Value};
 
 /// `str(a, b, …)`: each argument's text (strings raw), concatenated.
-pub(super) fn str(cx: &Call) -> Value {
+pub(super) fn str(cx: &mut Call) -> Value {
     let mut out = String::new();
     for v in cx.args {
         out.push_str(&v.to_str_string());
+        if out.len() > super::MAX_STRING_BYTES {
+            return cx.limit(format!(
+                "str() would make a string of more than {} bytes",
+                super::MAX_STRING_BYTES
+            ));
+        }
     }
     Value::str(&out)
 }

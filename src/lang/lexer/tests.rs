@@ -75,31 +75,33 @@ fn tiny_and_huge_numbers() {
 }
 
 #[test]
-fn integers_that_lose_precision_warn() {
-    let (_, d) = lex("9007199254740993 9007199254740992");
-    assert_eq!(d.len(), 1);
+fn large_integers_are_silent_as_in_openscad_2021() {
     assert_eq!(
-        d[0].message,
-        "Integer \"9007199254740993\" cannot be represented precisely"
+        kinds("9007199254740993 123456789012345678901234567890"),
+        vec![num(9007199254740992.0), num(1.2345678901234568e29), T::Eof]
     );
-    let (k, d) = lex("0x10000000000000000");
+    // Hexadecimal literals (a later OpenSCAD feature) warn as that OpenSCAD does.
+    let (k, d) = lex("0x10000000000000000 0x20000000000001");
     assert_eq!(k[0], num(u64::MAX as f64));
     assert_eq!(
         d[0].message,
         "Hexadecimal constant \"0x10000000000000000\" too large"
     );
+    assert_eq!(
+        d[1].message,
+        "Integer \"0x20000000000001\" cannot be represented precisely"
+    );
 }
 
 #[test]
-fn digit_leading_identifiers_are_deprecated() {
-    let (k, d) = lex("2d 0x1G 2e");
-    assert_eq!(k, vec![id("2d"), id("0x1G"), id("2e"), T::Eof]);
-    assert_eq!(d.len(), 3);
+fn digit_leading_identifiers() {
+    // Accepted silently, as OpenSCAD 2021.01 does.
     assert_eq!(
-        d[0].message,
-        "Variable names starting with digits (\"2d\") will be removed in future releases."
+        kinds("2d 0x1G 2e"),
+        vec![id("2d"), id("0x1G"), id("2e"), T::Eof]
     );
-    assert_eq!(d[0].span, Some(Span::new(FileId(0), 0, 2)));
+    let (tokens, _) = tokenize(FileId(0), "2d");
+    assert_eq!(tokens[0].span, Span::new(FileId(0), 0, 2));
 }
 
 #[test]
@@ -164,13 +166,12 @@ fn strings_and_escapes() {
 }
 
 #[test]
-fn unknown_escapes_warn_and_keep_the_character() {
-    let (k, d) = lex(r#""a\qb\x80\u12g""#);
-    assert_eq!(k, vec![st("aqbx80u12g"), T::Eof]);
-    assert_eq!(d.len(), 3);
-    assert_eq!(d[0].message, "Undefined escape sequence '\\q'");
-    assert_eq!(d[0].severity, crate::lang::diag::Severity::Warning);
-    assert_eq!(d[0].span, Some(Span::new(FileId(0), 2, 4)));
+fn unknown_escapes_drop_the_backslash_and_keep_the_character() {
+    // OpenSCAD 2021.01 prints no warning for these.
+    assert_eq!(
+        kinds(r#""a\qb\x80\u12g\U12345""#),
+        vec![st("aqbx80u12gU12345"), T::Eof]
+    );
 }
 
 #[test]
@@ -288,17 +289,9 @@ fn include_and_use_paths() {
         kinds("include = 1"),
         vec![id("include"), T::Assign, num(1.0), T::Eof]
     );
-    let (k, d) = lex("include <a\nb.scad>");
-    assert_eq!(k, vec![inc("ab.scad"), T::Eof]);
-    assert_eq!(
-        d[0].message,
-        "new lines in 'include<>'-statement is not defined - behavior may change in the future"
-    );
-    let (_, d) = lex("use <a\n>");
-    assert_eq!(
-        d[0].message,
-        "new lines 'use<>'-statement is not defined - behavior may change in the future"
-    );
+    // Line breaks and tabs inside `<…>` are dropped (silently, as in OpenSCAD 2021.01).
+    assert_eq!(kinds("include <a\nb\t.scad>"), vec![inc("ab.scad"), T::Eof]);
+    assert_eq!(kinds("use <a\r\n>"), vec![usee("a"), T::Eof]);
     let (k, d) = lex("include <never");
     assert_eq!(k, vec![T::Eof]);
     assert_eq!(d[0].message, "unterminated include statement");

@@ -121,10 +121,17 @@ impl Parser<'_, '_> {
 
     /// Continues an expression after its first prefix-level operand: binary operators, `?:`.
     fn expr_rest(&mut self, lhs: E) -> PResult<E> {
-        let cond = self.binary(lhs, 1)?;
-        if !self.at(&T::Question) {
-            return Ok(cond);
+        let cond = self.binary(lhs)?;
+        if self.at(&T::Question) {
+            self.ternary(cond)
+        } else {
+            Ok(cond)
         }
+    }
+
+    /// `cond ? then : otherwise`, after `cond`.
+    #[inline(never)]
+    fn ternary(&mut self, cond: E) -> PResult<E> {
         self.bump();
         let then = self.expr()?;
         if !self.at(&T::Colon) {
@@ -142,32 +149,55 @@ impl Parser<'_, '_> {
     }
 
     /// Continues an expression whose first primary (a parenthesized one) is parsed.
+    #[inline(never)]
     fn continue_expr(&mut self, primary: E) -> PResult<E> {
         let p = self.postfix_rest(primary)?;
         let u = self.exponent_rest(p)?;
         self.expr_rest(u)
     }
 
-    /// Binary operators of precedence `min` and above, left-associative.
-    fn binary(&mut self, mut lhs: E, min: u8) -> PResult<E> {
-        while let Some((op, prec)) = binop(self.kind()) {
-            if prec < min {
-                break;
-            }
-            self.bump();
-            let mut rhs = self.unary()?;
-            if binop(self.kind()).is_some_and(|(_, p)| p > prec) {
-                rhs = self.binary(rhs, prec + 1)?;
-            }
-            let span = lhs.e.span.to(self.prev);
-            let h = 1 + lhs.h.max(rhs.h);
-            lhs = self.mk(
-                ExprKind::Binary(op, Box::new(lhs.e), Box::new(rhs.e)),
-                span,
-                h,
-            )?;
+    /// The binary operators after a first operand, all left-associative, by operator
+    /// precedence with explicit stacks (so no recursion whatever the operators).
+    fn binary(&mut self, first: E) -> PResult<E> {
+        if binop(self.kind()).is_none() {
+            return Ok(first);
         }
-        Ok(lhs)
+        self.binary_chain(first)
+    }
+
+    #[inline(never)]
+    fn binary_chain(&mut self, first: E) -> PResult<E> {
+        let mut operands = vec![first];
+        let mut ops: Vec<(BinaryOp, u8)> = Vec::new();
+        while let Some((op, prec)) = binop(self.kind()) {
+            while ops.last().is_some_and(|&(_, top)| top >= prec) {
+                self.reduce(&mut operands, &mut ops)?;
+            }
+            ops.push((op, prec));
+            self.bump();
+            operands.push(self.unary()?);
+        }
+        while !ops.is_empty() {
+            self.reduce(&mut operands, &mut ops)?;
+        }
+        operands.pop().ok_or(super::Fail)
+    }
+
+    /// Combines the top two operands with the top operator.
+    fn reduce(&mut self, operands: &mut Vec<E>, ops: &mut Vec<(BinaryOp, u8)>) -> PResult<()> {
+        let (Some((op, _)), Some(rhs), Some(lhs)) = (ops.pop(), operands.pop(), operands.pop())
+        else {
+            return Err(super::Fail);
+        };
+        let span = lhs.e.span.to(rhs.e.span);
+        let h = 1 + lhs.h.max(rhs.h);
+        let e = self.mk(
+            ExprKind::Binary(op, Box::new(lhs.e), Box::new(rhs.e)),
+            span,
+            h,
+        )?;
+        operands.push(e);
+        Ok(())
     }
 
     /// `unary`: prefix `- + ! ~`, each applying to a `unary`.
@@ -179,6 +209,11 @@ impl Parser<'_, '_> {
             T::Tilde => UnaryOp::BitNot,
             _ => return self.exponent(),
         };
+        self.prefix(op)
+    }
+
+    #[inline(never)]
+    fn prefix(&mut self, op: UnaryOp) -> PResult<E> {
         let start = self.bump().span;
         self.enter()?;
         let operand = self.unary();
@@ -208,6 +243,7 @@ impl Parser<'_, '_> {
     }
 
     /// `exponent`: `call '^' unary`.
+    #[inline(never)]
     fn exponent(&mut self) -> PResult<E> {
         let base = self.postfix()?;
         self.exponent_rest(base)
@@ -217,6 +253,11 @@ impl Parser<'_, '_> {
         if !self.at(&T::Caret) {
             return Ok(base);
         }
+        self.power(base)
+    }
+
+    #[inline(never)]
+    fn power(&mut self, base: E) -> PResult<E> {
         self.bump();
         self.enter()?;
         let rhs = self.unary();
@@ -239,43 +280,56 @@ impl Parser<'_, '_> {
 
     fn postfix_rest(&mut self, mut e: E) -> PResult<E> {
         loop {
-            match self.kind() {
-                T::LParen => {
-                    self.bump();
-                    let (args, h) = self.arguments(false)?;
-                    self.expect(&T::RParen)?;
-                    let span = e.e.span.to(self.prev);
-                    let h = 1 + e.h.max(h);
-                    let kind = ExprKind::Call {
-                        callee: Box::new(e.e),
-                        args,
-                    };
-                    e = self.mk(kind, span, h)?;
-                }
-                T::LBracket => {
-                    self.bump();
-                    let index = self.expr()?;
-                    self.expect(&T::RBracket)?;
-                    let span = e.e.span.to(self.prev);
-                    let h = 1 + e.h.max(index.h);
-                    e = self.mk(ExprKind::Index(Box::new(e.e), Box::new(index.e)), span, h)?;
-                }
-                T::Dot => {
-                    self.bump();
-                    let T::Ident(name) = self.kind() else {
-                        return Err(self.fail("expected a member name after `.`"));
-                    };
-                    let name = name.clone();
-                    self.bump();
-                    let span = e.e.span.to(self.prev);
-                    let h = e.h + 1;
-                    e = self.mk(ExprKind::Member(Box::new(e.e), name), span, h)?;
-                }
+            e = match self.kind() {
+                T::LParen => self.call(e)?,
+                T::LBracket => self.index(e)?,
+                T::Dot => self.member(e)?,
                 _ => return Ok(e),
-            }
+            };
         }
     }
 
+    /// `callee(args)`, at `(`.
+    #[inline(never)]
+    fn call(&mut self, e: E) -> PResult<E> {
+        self.bump();
+        let (args, h) = self.arguments(false)?;
+        self.expect(&T::RParen)?;
+        let span = e.e.span.to(self.prev);
+        let h = 1 + e.h.max(h);
+        let kind = ExprKind::Call {
+            callee: Box::new(e.e),
+            args,
+        };
+        self.mk(kind, span, h)
+    }
+
+    /// `value[index]`, at `[`.
+    #[inline(never)]
+    fn index(&mut self, e: E) -> PResult<E> {
+        self.bump();
+        let index = self.expr()?;
+        self.expect(&T::RBracket)?;
+        let span = e.e.span.to(self.prev);
+        let h = 1 + e.h.max(index.h);
+        self.mk(ExprKind::Index(Box::new(e.e), Box::new(index.e)), span, h)
+    }
+
+    /// `value.name`, at `.`.
+    #[inline(never)]
+    fn member(&mut self, e: E) -> PResult<E> {
+        self.bump();
+        let T::Ident(name) = self.kind() else {
+            return Err(self.fail("expected a member name after `.`"));
+        };
+        let name = name.clone();
+        self.bump();
+        let span = e.e.span.to(self.prev);
+        let h = e.h + 1;
+        self.mk(ExprKind::Member(Box::new(e.e), name), span, h)
+    }
+
+    #[inline(never)]
     fn primary(&mut self) -> PResult<E> {
         let span = self.span();
         let kind = match self.kind() {
@@ -294,11 +348,7 @@ impl Parser<'_, '_> {
             T::LBracket => return self.vector(),
             k @ (T::Let | T::Assert | T::Echo | T::Function) => {
                 let word = k.text();
-                let help = format!(
-                    "`{word}` takes everything to its right, so it cannot be an operand here; \
-                     wrap it in parentheses: `({word}(...) ...)`"
-                );
-                return Err(self.fail_help("expected an expression", Some(help)));
+                return Err(self.prefix_form_operand(word));
             }
             _ => return Err(self.fail("expected an expression")),
         };
@@ -306,7 +356,18 @@ impl Parser<'_, '_> {
         self.mk(kind, span, 1)
     }
 
+    #[cold]
+    #[inline(never)]
+    fn prefix_form_operand(&mut self, word: &str) -> super::Fail {
+        let help = format!(
+            "`{word}` takes everything to its right, so it cannot be an operand here; \
+             wrap it in parentheses: `({word}(...) ...)`"
+        );
+        self.fail_help("expected an expression", Some(help))
+    }
+
     /// `[ ]`, `[a, b, …]` (with comprehension elements) or a range `[b : e]`, `[b : s : e]`.
+    #[inline(never)]
     fn vector(&mut self) -> PResult<E> {
         let start = self.bump().span;
         let mut leading = false;
@@ -318,25 +379,37 @@ impl Parser<'_, '_> {
         }
         let first = self.element()?;
         if !leading && !is_lc(&first.e) && self.at(&T::Colon) {
-            self.bump();
-            let second = self.expr()?;
-            let (step, end) = if self.eat(&T::Colon) {
-                (Some(second), self.expr()?)
-            } else {
-                (None, second)
-            };
-            if !self.at(&T::RBracket) {
-                return Err(self.fail("expected `]`"));
-            }
-            self.bump();
-            let h = 1 + first.h.max(end.h).max(step.as_ref().map_or(0, |s| s.h));
-            let kind = ExprKind::Range {
-                begin: Box::new(first.e),
-                step: step.map(|s| Box::new(s.e)),
-                end: Box::new(end.e),
-            };
-            return self.mk(kind, start.to(self.prev), h);
+            return self.range(start, first);
         }
+        self.vector_rest(start, first)
+    }
+
+    /// The rest of `[begin : end]` or `[begin : step : end]`, at the first `:`.
+    #[inline(never)]
+    fn range(&mut self, start: Span, first: E) -> PResult<E> {
+        self.bump();
+        let second = self.expr()?;
+        let (step, end) = if self.eat(&T::Colon) {
+            (Some(second), self.expr()?)
+        } else {
+            (None, second)
+        };
+        if !self.at(&T::RBracket) {
+            return Err(self.fail("expected `]`"));
+        }
+        self.bump();
+        let h = 1 + first.h.max(end.h).max(step.as_ref().map_or(0, |s| s.h));
+        let kind = ExprKind::Range {
+            begin: Box::new(first.e),
+            step: step.map(|s| Box::new(s.e)),
+            end: Box::new(end.e),
+        };
+        self.mk(kind, start.to(self.prev), h)
+    }
+
+    /// The elements after the first.
+    #[inline(never)]
+    fn vector_rest(&mut self, start: Span, first: E) -> PResult<E> {
         let mut h = first.h;
         let mut elems = vec![first.e];
         loop {
@@ -377,6 +450,7 @@ impl Parser<'_, '_> {
     }
 
     /// `( lc_element )`, or a parenthesized `let` expression that continues as an expression.
+    #[inline(never)]
     fn paren_element(&mut self) -> PResult<E> {
         self.bump();
         let inner = self.element()?;
@@ -390,6 +464,7 @@ impl Parser<'_, '_> {
 
     /// `let(args)` in a vector: a comprehension `let` if its body is a comprehension
     /// element, else a plain `let` expression (so `[let(x=2) x]` is a Let expression).
+    #[inline(never)]
     fn let_element(&mut self) -> PResult<E> {
         let start = self.bump().span;
         let (args, ah) = self.paren_arguments()?;
@@ -409,6 +484,7 @@ impl Parser<'_, '_> {
         self.mk(kind, span, h)
     }
 
+    #[inline(never)]
     fn lc_for(&mut self) -> PResult<E> {
         let start = self.bump().span;
         self.expect(&T::LParen)?;
@@ -438,6 +514,7 @@ impl Parser<'_, '_> {
         )
     }
 
+    #[inline(never)]
     fn lc_each(&mut self) -> PResult<E> {
         let start = self.bump().span;
         let body = self.element()?;
@@ -445,6 +522,7 @@ impl Parser<'_, '_> {
         self.mk(ExprKind::LcEach(Box::new(body.e)), start.to(self.prev), h)
     }
 
+    #[inline(never)]
     fn lc_if(&mut self) -> PResult<E> {
         let start = self.bump().span;
         self.expect(&T::LParen)?;
@@ -466,6 +544,7 @@ impl Parser<'_, '_> {
     }
 
     /// `function (params) body`
+    #[inline(never)]
     fn function_lit(&mut self) -> PResult<E> {
         let start = self.bump().span;
         self.expect(&T::LParen)?;
@@ -481,6 +560,7 @@ impl Parser<'_, '_> {
     }
 
     /// `let (args) body`
+    #[inline(never)]
     fn let_expr(&mut self) -> PResult<E> {
         let start = self.bump().span;
         let (args, ah) = self.paren_arguments()?;
@@ -494,6 +574,7 @@ impl Parser<'_, '_> {
     }
 
     /// `assert (args) [body]`, `echo (args) [body]`
+    #[inline(never)]
     fn assert_echo(&mut self) -> PResult<E> {
         let is_assert = self.at(&T::Assert);
         let start = self.bump().span;

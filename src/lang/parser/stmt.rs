@@ -226,6 +226,7 @@ impl Parser<'_, '_> {
         ))
     }
 
+    #[inline(never)]
     fn use_statement(&mut self) {
         let t = self.bump();
         let T::Use(path) = t.kind else { return };
@@ -246,6 +247,7 @@ impl Parser<'_, '_> {
     }
 
     /// `name = expr ;`
+    #[inline(never)]
     fn assignment(&mut self, sb: &mut ScopeBuilder) -> PResult<()> {
         let t = self.bump();
         let T::Ident(name) = t.kind else {
@@ -301,6 +303,15 @@ impl Parser<'_, '_> {
         None
     }
 
+    /// An empty span just after the last consumed token.
+    fn after_prev(&self) -> Span {
+        Span::new(
+            self.prev.file,
+            self.prev.end as usize,
+            self.prev.end as usize,
+        )
+    }
+
     /// `;`, or an error; at a line end before a new statement the `;` is assumed.
     fn expect_semi(&mut self) -> PResult<()> {
         if self.eat(&T::Semi) {
@@ -309,9 +320,9 @@ impl Parser<'_, '_> {
         let t = self.tok();
         let at_end = matches!(t.kind, T::Eof | T::RBrace);
         let assume = at_end || (t.newline_before && starts_statement(&t.kind));
-        let help =
-            (assume && !at_end).then(|| "add `;` at the end of the previous line".to_string());
-        let f = self.fail_help("expected `;`", help);
+        // Where the `;` is missing: right after the previous token when it is assumed.
+        let span = if assume { self.after_prev() } else { t.span };
+        let f = self.fail_at(span, "expected `;`", None);
         if assume && !self.aborted {
             Ok(())
         } else {
@@ -320,6 +331,7 @@ impl Parser<'_, '_> {
     }
 
     /// `module name(params) statement`
+    #[inline(never)]
     fn module_def(&mut self, sb: &mut ScopeBuilder) -> PResult<()> {
         let start = self.bump().span;
         let T::Ident(name) = self.kind() else {
@@ -349,6 +361,7 @@ impl Parser<'_, '_> {
     }
 
     /// `function name(params) = expr ;`
+    #[inline(never)]
     fn function_def(&mut self, sb: &mut ScopeBuilder) -> PResult<()> {
         let start = self.bump().span;
         let T::Ident(name) = self.kind() else {
@@ -415,6 +428,7 @@ impl Parser<'_, '_> {
     }
 
     /// `name(args) child_statement`
+    #[inline(never)]
     fn call_instantiation(&mut self) -> PResult<InstantiationKind> {
         let t = self.bump();
         let name: Rc<str> = match t.kind {
@@ -441,7 +455,9 @@ impl Parser<'_, '_> {
     fn missing_child_semi(&mut self) -> PResult<()> {
         let t = self.tok();
         let assume = t.newline_before || matches!(t.kind, T::Eof | T::RBrace);
-        let f = self.fail_help(
+        let span = if assume { self.after_prev() } else { t.span };
+        let f = self.fail_at(
+            span,
             "expected `;` or a child statement",
             Some("end the module instantiation with `;`, or give it children".into()),
         );
@@ -453,6 +469,7 @@ impl Parser<'_, '_> {
     }
 
     /// `if (cond) child_statement [else child_statement]` (a dangling `else` binds innermost).
+    #[inline(never)]
     fn if_else(&mut self) -> PResult<InstantiationKind> {
         self.bump();
         self.expect(&T::LParen)?;
@@ -473,7 +490,8 @@ impl Parser<'_, '_> {
 
     /// `;`, `{ children }` or one instantiation, as a scope of its own.
     fn child_statement(&mut self) -> PResult<Rc<Scope>> {
-        let mut sb = ScopeBuilder::default();
+        // Boxed: this frame is on the recursion path of nested instantiations.
+        let mut sb = Box::<ScopeBuilder>::default();
         let assign = matches!(self.kind_at(1), T::Assign);
         match self.kind() {
             T::Semi => {

@@ -507,10 +507,10 @@ fn errors_are_capped() {
 }
 
 /// Runs `f` on a thread with a bounded stack: the parser's recursion is bounded by the
-/// nesting limit, about 10 KiB per level even unoptimized.
+/// nesting limit, about 5 KiB per level even unoptimized.
 fn on_bounded_stack(f: impl FnOnce() + Send + 'static) {
     std::thread::Builder::new()
-        .stack_size(32 << 20)
+        .stack_size(16 << 20)
         .spawn(f)
         .unwrap()
         .join()
@@ -539,7 +539,7 @@ fn deep_nesting_fails_cleanly_and_quickly() {
             format!("{}cube();", "translate() {".repeat(n)),
             format!("{}cube();", "if (1) ".repeat(n)),
             format!("{}cube();", "module m() ".repeat(n)),
-            format!("{}", "module m() {".repeat(n)),
+            "module m() {".repeat(n),
             format!("x = {}", "(".repeat(n)),
         ];
         for src in cases {
@@ -570,6 +570,21 @@ fn deep_nesting_fails_cleanly_and_quickly() {
             assert!(errors(&src).is_empty(), "{:?}", &src[..20]);
         }
     });
+    // A tree of the maximum height prints, clones and compares on an ordinary thread.
+    std::thread::Builder::new()
+        .stack_size(2 << 20)
+        .spawn(|| {
+            let src = format!("[{}1{}]", "[-".repeat(490), "]".repeat(490));
+            let e = expr(&src);
+            assert!(e.to_string().len() > 1000);
+            assert_eq!(e.clone(), e);
+            let src = format!("1{}", "+1".repeat(super::MAX_HEIGHT as usize - 5));
+            let e = expr(&src);
+            assert!(e.to_string().len() > 1000);
+        })
+        .unwrap()
+        .join()
+        .unwrap();
 }
 
 #[test]
