@@ -189,14 +189,8 @@ fn expect_cli_error(name: &str, bytes: &[u8], needle: &str, loc: &str) -> Cli {
 /// The command line runs first: in a child process, a crash (stack overflow) is a failed
 /// assertion here instead of an abort of the whole test binary.
 fn check_error(name: &str, text: &str, needle: &str) -> String {
-    check_error_with(name, text, needle, &LoadOptions::default())
-}
-
-/// [`check_error`], with the library run under `options` (the command line keeps the
-/// defaults).
-fn check_error_with(name: &str, text: &str, needle: &str, options: &LoadOptions) -> String {
     let run = expect_cli_error(name, text.as_bytes(), needle, &format!("{name}:"));
-    let model = load_source(Path::new(name), text.to_string(), options);
+    let model = load(name, text);
     let first = expect_error(&model, needle);
     let loc = location(&model, first);
     assert!(
@@ -540,11 +534,19 @@ fn children_with_a_huge_range() {
 // ---------------------------------------------------------------------------------------------
 
 /// Tree-size floods: the command line meets the default limit (5,000,000 nodes); the
-/// library run meets a small one, which is quicker and takes the same path.
+/// library run meets a small one, which is quicker and takes the same path (the node that
+/// passes the limit, and so the location, may differ).
 fn check_node_limit(name: &str, text: &str) {
+    expect_cli_error(
+        name,
+        text.as_bytes(),
+        "more than 5000000 nodes",
+        &format!("{name}:"),
+    );
     let mut options = LoadOptions::default();
     options.eval.max_nodes = 20_000;
-    check_error_with(name, text, "nodes", &options);
+    let model = load_source(Path::new(name), text.to_string(), &options);
+    expect_error(&model, "more than 20000 nodes");
 }
 
 #[test]

@@ -80,8 +80,7 @@ pub fn load_file(path: &Path, options: &LoadOptions) -> Result<Model, ReadError>
         path: path.to_path_buf(),
         source,
     })?;
-    let text = String::from_utf8_lossy(&bytes).into_owned();
-    Ok(load_source(path, text, options))
+    Ok(load_source(path, lexer::decode_source(&bytes), options))
 }
 
 /// Parses and evaluates model text as if read from `path` (includes resolve from its directory).
