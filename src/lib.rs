@@ -10,9 +10,12 @@
 //! counter-clockwise seen from outside. The library returns typed errors and never panics
 //! on user input; only the command line prints.
 
+pub mod accel;
 pub mod csg;
 pub mod io;
 pub mod lang;
 pub mod numfmt;
+pub mod props;
+pub mod sdf;
 pub mod span;
 pub mod trace;

@@ -35,6 +35,30 @@ enum Command {
     /// (`ECHO: …`, `WARNING: … in file NAME, line N`); errors with `file:line:column`
     /// and a caret under the place.
     Tree(TreeArgs),
+    /// Volume, surface area, centroid and bounding box of the exact solid.
+    ///
+    /// Integrates exact ray intervals over grids of parallel rays along the three axes (no
+    /// mesh), doubling the grid until two resolutions agree to the tolerance; their
+    /// difference is printed as the error estimate.
+    Volume(VolumeArgs),
+}
+
+#[derive(clap::Args, Debug)]
+struct VolumeArgs {
+    /// The model file (`.scad` or `.csg`).
+    model: PathBuf,
+    /// Target relative error of the volume.
+    #[arg(long, default_value_t = 1e-6)]
+    tolerance: f64,
+    /// Stop refining after this many rays (the estimate reached is reported).
+    #[arg(long, default_value_t = 400_000_000)]
+    max_rays: u64,
+    /// Print the result as JSON.
+    #[arg(long)]
+    json: bool,
+    /// Print nothing on standard error but errors.
+    #[arg(short, long)]
+    quiet: bool,
 }
 
 #[derive(clap::Args, Debug)]
@@ -85,6 +109,7 @@ fn main() -> ExitCode {
     };
     match cli.command {
         Command::Tree(args) => tree(&args),
+        Command::Volume(args) => volume(&args),
     }
 }
 
@@ -136,20 +161,190 @@ fn tree(args: &TreeArgs) -> ExitCode {
                 Dialect::OpenScad2021 => CsgDialect::OpenScad2021,
             },
         ),
-        Format::Json => match lower::lower(&model.tree) {
-            Ok(lowered) => write_json(&lowered),
-            Err(e) => {
-                let d = Diagnostic::error(e.message.clone(), Some(e.span));
-                let d = match &e.help {
-                    Some(h) => d.with_help(h.clone()),
-                    None => d,
-                };
-                eprint!("{}", d.report(&model.sources));
-                return ExitCode::from(1);
-            }
+        Format::Json => match lowered(&model) {
+            Some(l) => write_json(&l),
+            None => return ExitCode::from(1),
         },
     };
     emit(args.output.as_deref(), text.as_bytes())
+}
+
+/// Lowers the model for the consumers, printing the error report if it cannot be.
+fn lowered(model: &Model) -> Option<csgkit::csg::LoweredTree> {
+    match lower::lower(&model.tree) {
+        Ok(l) => Some(l),
+        Err(e) => {
+            let d = Diagnostic::error(e.message.clone(), Some(e.span));
+            let d = match &e.help {
+                Some(h) => d.with_help(h.clone()),
+                None => d,
+            };
+            eprint!("{}", d.report(&model.sources));
+            None
+        }
+    }
+}
+
+fn volume(args: &VolumeArgs) -> ExitCode {
+    use csgkit::props::{Accuracy, mass_properties};
+    use csgkit::trace::Tracer;
+    if !(args.tolerance > 0.0 && args.tolerance < 1.0) {
+        eprintln!(
+            "error: --tolerance must be in (0, 1), got {}",
+            args.tolerance
+        );
+        return ExitCode::from(2);
+    }
+    let Some(model) = load(&args.model, args.quiet, None) else {
+        return ExitCode::from(1);
+    };
+    let Some(tree) = lowered(&model) else {
+        return ExitCode::from(1);
+    };
+    if tree.dimension() == 2 {
+        eprintln!(
+            "error: {} is a 2D model (shapes not under an extrusion): it has an area, not a volume",
+            args.model.display()
+        );
+        return ExitCode::from(1);
+    }
+    let tracer = match Tracer::new(&tree) {
+        Ok(t) => t,
+        Err(e) => {
+            let d = match &e {
+                csgkit::trace::TraceError::Polyhedron { span, .. } => {
+                    Diagnostic::error(e.to_string(), Some(*span))
+                }
+            };
+            eprint!("{}", d.report(&model.sources));
+            return ExitCode::from(1);
+        }
+    };
+    if !args.quiet {
+        for w in tracer.warnings() {
+            let d = Diagnostic::warning(format!("{:?}", w.warning), Some(w.span));
+            eprintln!("{}", d.openscad_line(&model.sources));
+        }
+    }
+    let accuracy = Accuracy {
+        tolerance: args.tolerance,
+        max_rays: args.max_rays,
+        ..Accuracy::default()
+    };
+    let start = std::time::Instant::now();
+    let bar = progress_bar(args.quiet, "rays");
+    let props = match tree.bbox().filter(|b| !b.is_empty()) {
+        Some(bbox) => mass_properties(&tracer, &bbox, &accuracy, |rays| bar.set_position(rays)),
+        None => csgkit::props::MassProperties::empty(),
+    };
+    bar.finish_and_clear();
+    let seconds = start.elapsed().as_secs_f64();
+    let text = if args.json {
+        volume_json(&props, seconds)
+    } else {
+        volume_text(&props, seconds)
+    };
+    if !props.converged && !args.quiet {
+        eprintln!(
+            "warning: stopped at --max-rays {} before reaching --tolerance {}; the estimate is the error reached",
+            args.max_rays, args.tolerance
+        );
+    }
+    emit(None, text.as_bytes())
+}
+
+fn volume_text(p: &csgkit::props::MassProperties, seconds: f64) -> String {
+    let v3 = |v: glam::DVec3| format!("[{}, {}, {}]", g(v.x), g(v.y), g(v.z));
+    let mut out = format!(
+        "volume    {} ± {} (relative {:.1e})\narea      {} ± {}\ncentroid  {}\n",
+        g(p.volume),
+        g(p.volume_error),
+        if p.volume != 0.0 {
+            p.volume_error / p.volume.abs()
+        } else {
+            0.0
+        },
+        g(p.area),
+        g(p.area_error),
+        v3(p.centroid),
+    );
+    if p.bbox.is_empty() {
+        out.push_str("bbox      empty\n");
+    } else {
+        out.push_str(&format!(
+            "bbox      {} to {}\n",
+            v3(p.bbox.min),
+            v3(p.bbox.max)
+        ));
+    }
+    out.push_str(&format!(
+        "rays      {} ({}×{} base grid per axis) in {:.2} s, {:.1} M rays/s\n",
+        p.rays,
+        p.grid,
+        p.grid,
+        seconds,
+        p.rays as f64 / seconds.max(1e-9) / 1e6
+    ));
+    out
+}
+
+/// A number with 10 significant digits, without trailing zeros.
+fn g(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let digits = 10 - (x.abs().log10().floor() as i32 + 1);
+    if (0..=15).contains(&digits) {
+        let s = format!("{x:.*}", digits as usize);
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        format!("{x:.9e}")
+    }
+}
+
+fn volume_json(p: &csgkit::props::MassProperties, seconds: f64) -> String {
+    let v3 = |v: glam::DVec3| serde_json::json!([v.x, v.y, v.z]);
+    let bbox = if p.bbox.is_empty() {
+        serde_json::Value::Null
+    } else {
+        serde_json::json!([v3(p.bbox.min), v3(p.bbox.max)])
+    };
+    let j = serde_json::json!({
+        "volume": p.volume,
+        "volume_error": p.volume_error,
+        "area": p.area,
+        "area_error": p.area_error,
+        "centroid": v3(p.centroid),
+        "bbox": bbox,
+        "rays": p.rays,
+        "grid": p.grid,
+        "converged": p.converged,
+        "seconds": seconds,
+    });
+    format!(
+        "{}\n",
+        serde_json::to_string_pretty(&j).expect("JSON of numbers")
+    )
+}
+
+/// A progress bar on a terminal; hidden when standard error is piped or with `--quiet`.
+fn progress_bar(quiet: bool, unit: &str) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new_spinner();
+    if let Ok(style) = indicatif::ProgressStyle::with_template(&format!(
+        "{{spinner}} [{{elapsed_precise}}] {{pos}} {unit}"
+    )) {
+        bar.set_style(style);
+    }
+    bar.enable_steady_tick(std::time::Duration::from_millis(120));
+    bar
 }
 
 /// Writes to the file (atomically) or to standard output.

@@ -58,3 +58,33 @@ impl Interval {
 
 /// A sorted list of disjoint intervals; small lists stay on the stack.
 pub type Intervals = SmallVec<[Interval; 4]>;
+
+/// The leaf of a crossing that is no surface: an interval end clipped to the bounds of a
+/// query (`t_min`, `t_max`), or at ±∞. Its normal is zero.
+pub const NO_LEAF: LeafId = LeafId(u32::MAX);
+
+impl Crossing {
+    pub fn new(t: f64, normal: DVec3, leaf: LeafId) -> Crossing {
+        Crossing { t, normal, leaf }
+    }
+
+    /// A crossing that is no surface ([`NO_LEAF`], zero normal) at `t`.
+    pub fn clipped(t: f64) -> Crossing {
+        Crossing {
+            t,
+            normal: DVec3::ZERO,
+            leaf: NO_LEAF,
+        }
+    }
+
+    /// True for a crossing made by clipping to a query's bounds (or at ±∞).
+    pub fn is_clipped(&self) -> bool {
+        self.leaf == NO_LEAF
+    }
+}
+
+impl Interval {
+    pub fn new(enter: Crossing, exit: Crossing) -> Interval {
+        Interval { enter, exit }
+    }
+}
