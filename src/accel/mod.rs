@@ -91,6 +91,8 @@ struct Node {
 pub struct Bvh {
     nodes: Vec<Node>,
     items: Vec<u32>,
+    /// The callers' boxes, by item.
+    boxes: Vec<Aabb3>,
 }
 
 /// Stack of pending nodes with their entry `t`; 64 levels stay on the stack.
@@ -171,7 +173,11 @@ impl Bvh {
                 nodes[i as usize].max = l.max.max(r.max);
             }
         }
-        Bvh { nodes, items }
+        Bvh {
+            nodes,
+            items,
+            boxes: boxes.to_vec(),
+        }
     }
 
     /// Number of items (boxes that are not empty).
@@ -233,6 +239,88 @@ impl Bvh {
                 (Some(a), None) => stack.push((li, a)),
                 (None, Some(b)) => stack.push((ri, b)),
                 (None, None) => {}
+            }
+        }
+    }
+
+    /// Visits the items whose own box the ray meets within `[t0, t1]` in increasing order
+    /// of the `t` at which it enters their box (best-first, with a small heap), so that a
+    /// caller can stop as soon as the next entry is beyond what it still needs.
+    /// `visit(item, entry)` returns false to stop.
+    pub fn traverse_ordered(
+        &self,
+        ray: &SlabRay,
+        t0: f64,
+        t1: f64,
+        mut visit: impl FnMut(u32, f64) -> bool,
+    ) {
+        let Some(root) = self.nodes.first() else {
+            return;
+        };
+        let Some((e, _)) = ray.clip(root.min, root.max, t0, t1) else {
+            return;
+        };
+        // Min-heap of (entry, tag): tag < ITEM is a node, else ITEM + item.
+        const ITEM: u32 = 1 << 31;
+        let mut heap: SmallVec<[(f64, u32); 64]> = SmallVec::new();
+        let push = |heap: &mut SmallVec<[(f64, u32); 64]>, x: (f64, u32)| {
+            heap.push(x);
+            let mut i = heap.len() - 1;
+            while i > 0 {
+                let p = (i - 1) / 2;
+                if heap[p].0 <= heap[i].0 {
+                    break;
+                }
+                heap.swap(p, i);
+                i = p;
+            }
+        };
+        let pop = |heap: &mut SmallVec<[(f64, u32); 64]>| -> Option<(f64, u32)> {
+            let last = heap.pop()?;
+            if heap.is_empty() {
+                return Some(last);
+            }
+            let top = std::mem::replace(&mut heap[0], last);
+            let mut i = 0;
+            loop {
+                let (l, r) = (2 * i + 1, 2 * i + 2);
+                let mut m = i;
+                if l < heap.len() && heap[l].0 < heap[m].0 {
+                    m = l;
+                }
+                if r < heap.len() && heap[r].0 < heap[m].0 {
+                    m = r;
+                }
+                if m == i {
+                    break;
+                }
+                heap.swap(i, m);
+                i = m;
+            }
+            Some(top)
+        };
+        push(&mut heap, (e, 0));
+        while let Some((entry, tag)) = pop(&mut heap) {
+            if tag >= ITEM {
+                if !visit(tag - ITEM, entry) {
+                    return;
+                }
+                continue;
+            }
+            let n = &self.nodes[tag as usize];
+            if n.count > 0 {
+                for &it in &self.items[n.first as usize..(n.first + n.count) as usize] {
+                    if let Some((e, _)) = ray.clip_box(&self.boxes[it as usize], t0, t1) {
+                        push(&mut heap, (e, ITEM + it));
+                    }
+                }
+            } else {
+                for c in [n.first, n.first + 1] {
+                    let k = &self.nodes[c as usize];
+                    if let Some((e, _)) = ray.clip(k.min, k.max, t0, t1) {
+                        push(&mut heap, (e, c));
+                    }
+                }
             }
         }
     }
@@ -308,6 +396,15 @@ mod tests {
                 true
             });
             found.sort();
+            let mut ordered = Vec::new();
+            let mut last = f64::NEG_INFINITY;
+            bvh.traverse_ordered(&ray, 0.0, f64::INFINITY, |i, e| {
+                assert!(e >= last);
+                last = e;
+                ordered.push(i);
+                true
+            });
+            ordered.sort();
             let brute: Vec<u32> = (0..boxes.len() as u32)
                 .filter(|&i| {
                     ray.clip_box(&boxes[i as usize], 0.0, f64::INFINITY)
@@ -315,6 +412,7 @@ mod tests {
                 })
                 .collect();
             assert_eq!(found, brute);
+            assert_eq!(ordered, brute);
         }
     }
 }

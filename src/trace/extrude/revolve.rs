@@ -28,24 +28,9 @@ use super::prism::{FaceRule, clip_slab};
 use super::profile::{Element, PreparedProfile};
 use super::scaled::polish;
 use super::sweep::clip_cylinder;
+use crate::csg::bounds::sin_cos_degrees;
 use crate::csg::lowered::LeafId;
 use crate::trace::interval::{Crossing, Interval, Intervals, Ray};
-
-/// `sin` and `cos` of an angle in degrees, exact at multiples of 90°.
-pub(crate) fn sin_cos_deg(a: f64) -> (f64, f64) {
-    let r = a.rem_euclid(360.0);
-    if r == 0.0 {
-        (0.0, 1.0)
-    } else if r == 90.0 {
-        (1.0, 0.0)
-    } else if r == 180.0 {
-        (0.0, -1.0)
-    } else if r == 270.0 {
-        (-1.0, 0.0)
-    } else {
-        r.to_radians().sin_cos()
-    }
-}
 
 /// The angular range `0 ≤ φ ≤ angle` of a revolution.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -61,7 +46,7 @@ pub(crate) struct Wedge {
 
 impl Wedge {
     pub fn new(angle: f64, rule: &FaceRule) -> Wedge {
-        let (sin, cos) = sin_cos_deg(angle);
+        let (sin, cos) = sin_cos_degrees(angle);
         let mut w = Wedge {
             angle,
             full: angle >= 360.0,

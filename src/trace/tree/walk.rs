@@ -405,38 +405,38 @@ impl<'t> Tracer<'t> {
         let abase = s.acc.len();
         let (acc, buf) = (&mut s.acc, &s.buf);
         acc.extend_from_slice(&buf[start..first_end]);
-        let obase = s.order.len();
-        self.order_children(n.bvh, &kids[1..], lo, hi, q, s);
         let mut runs = Runs::new(start);
         runs.push(start, first_end, false);
         runs.first_end = first_end;
-        let mut k = obase;
         // Whether the running result is exactly the merge of what `runs` holds.
         let mut exact = true;
         // Children whose lists start beyond the running first crossing are not taken off
         // until that crossing moves up to them.
         let mut pending: [(usize, usize); 8] = [(0, 0); 8];
         let (mut npending, mut pending_min) = (0usize, f64::INFINITY);
-        while let Some((f, _)) = first_crossing(&s.acc[abase..], q.hit_min) {
-            if npending > 0 && pending_min <= f.t + 2.0 * q.tol {
-                for &(b, e) in &pending[..npending] {
-                    subtract_into_acc(abase, b, e, q.tol, s);
+        let rest = &kids[1..];
+        // Offered the subtracted children by increasing box entry `e`; false to stop.
+        let mut offer = |e: f64, c: u32, s: &mut Scratch| -> bool {
+            let f = loop {
+                let Some((f, _)) = first_crossing(&s.acc[abase..], q.hit_min) else {
+                    return false;
+                };
+                if npending > 0 && pending_min <= f.t + 2.0 * q.tol {
+                    for &(b, e) in &pending[..npending] {
+                        subtract_into_acc(abase, b, e, q.tol, s);
+                    }
+                    (npending, pending_min) = (0, f64::INFINITY);
+                    continue;
                 }
-                (npending, pending_min) = (0, f64::INFINITY);
-                continue;
-            }
-            if k >= s.order.len() {
-                break;
-            }
-            let (e, c) = s.order[k];
+                break f;
+            };
             if e > f.t + 4.0 * q.tol {
-                break;
+                return false;
             }
-            k += 1;
             let before = s.buf.len();
             self.eval(c, lo, hi, false, q, s);
             if s.buf.len() == before {
-                continue;
+                return true;
             }
             runs.push(before, s.buf.len(), true);
             let enter = s.buf[before].enter.t;
@@ -445,10 +445,27 @@ impl<'t> Tracer<'t> {
                 pending[npending] = (before, s.buf.len());
                 npending += 1;
                 pending_min = pending_min.min(enter);
-                continue;
+                return true;
             }
             exact &= runs.count == 2;
             subtract_into_acc(abase, before, s.buf.len(), q.tol, s);
+            true
+        };
+        let obase = s.order.len();
+        if n.bvh != NONE {
+            self.bvhs[n.bvh as usize].traverse_ordered(&q.slab, lo - q.tol, hi + q.tol, |i, e| {
+                offer(e, rest[i as usize], s)
+            });
+        } else {
+            self.order_children(NONE, rest, lo, hi, q, s);
+            let mut k = obase;
+            while k < s.order.len() {
+                let (e, c) = s.order[k];
+                k += 1;
+                if !offer(e, c, s) {
+                    break;
+                }
+            }
         }
         s.order.truncate(obase);
         if runs.count > 1 {
