@@ -246,12 +246,14 @@ impl Bvh {
     /// Visits the items whose own box the ray meets within `[t0, t1]` in increasing order
     /// of the `t` at which it enters their box (best-first, with a small heap), so that a
     /// caller can stop as soon as the next entry is beyond what it still needs.
-    /// `visit(item, entry)` returns false to stop.
+    /// `visit(item, entry)` returns false to stop. `heap` is the caller's scratch (left as
+    /// it was found), so that no query allocates once it has grown.
     pub fn traverse_ordered(
         &self,
         ray: &SlabRay,
         t0: f64,
         t1: f64,
+        heap: &mut Vec<(f64, u32)>,
         mut visit: impl FnMut(u32, f64) -> bool,
     ) {
         let Some(root) = self.nodes.first() else {
@@ -260,50 +262,54 @@ impl Bvh {
         let Some((e, _)) = ray.clip(root.min, root.max, t0, t1) else {
             return;
         };
-        // Min-heap of (entry, tag): tag < ITEM is a node, else ITEM + item.
+        // Min-heap of (entry, tag) in heap[base..]: tag < ITEM is a node, else ITEM + item.
         const ITEM: u32 = 1 << 31;
-        let mut heap: SmallVec<[(f64, u32); 64]> = SmallVec::new();
-        let push = |heap: &mut SmallVec<[(f64, u32); 64]>, x: (f64, u32)| {
+        let base = heap.len();
+        let push = |heap: &mut Vec<(f64, u32)>, x: (f64, u32)| {
             heap.push(x);
-            let mut i = heap.len() - 1;
+            let mut i = heap.len() - 1 - base;
             while i > 0 {
                 let p = (i - 1) / 2;
-                if heap[p].0 <= heap[i].0 {
+                if heap[base + p].0 <= heap[base + i].0 {
                     break;
                 }
-                heap.swap(p, i);
+                heap.swap(base + p, base + i);
                 i = p;
             }
         };
-        let pop = |heap: &mut SmallVec<[(f64, u32); 64]>| -> Option<(f64, u32)> {
+        let pop = |heap: &mut Vec<(f64, u32)>| -> Option<(f64, u32)> {
+            if heap.len() == base {
+                return None;
+            }
             let last = heap.pop()?;
-            if heap.is_empty() {
+            let n = heap.len() - base;
+            if n == 0 {
                 return Some(last);
             }
-            let top = std::mem::replace(&mut heap[0], last);
+            let top = std::mem::replace(&mut heap[base], last);
             let mut i = 0;
             loop {
                 let (l, r) = (2 * i + 1, 2 * i + 2);
                 let mut m = i;
-                if l < heap.len() && heap[l].0 < heap[m].0 {
+                if l < n && heap[base + l].0 < heap[base + m].0 {
                     m = l;
                 }
-                if r < heap.len() && heap[r].0 < heap[m].0 {
+                if r < n && heap[base + r].0 < heap[base + m].0 {
                     m = r;
                 }
                 if m == i {
                     break;
                 }
-                heap.swap(i, m);
+                heap.swap(base + i, base + m);
                 i = m;
             }
             Some(top)
         };
-        push(&mut heap, (e, 0));
-        while let Some((entry, tag)) = pop(&mut heap) {
+        push(heap, (e, 0));
+        while let Some((entry, tag)) = pop(heap) {
             if tag >= ITEM {
                 if !visit(tag - ITEM, entry) {
-                    return;
+                    break;
                 }
                 continue;
             }
@@ -311,18 +317,19 @@ impl Bvh {
             if n.count > 0 {
                 for &it in &self.items[n.first as usize..(n.first + n.count) as usize] {
                     if let Some((e, _)) = ray.clip_box(&self.boxes[it as usize], t0, t1) {
-                        push(&mut heap, (e, ITEM + it));
+                        push(heap, (e, ITEM + it));
                     }
                 }
             } else {
                 for c in [n.first, n.first + 1] {
                     let k = &self.nodes[c as usize];
                     if let Some((e, _)) = ray.clip(k.min, k.max, t0, t1) {
-                        push(&mut heap, (e, c));
+                        push(heap, (e, c));
                     }
                 }
             }
         }
+        heap.truncate(base);
     }
 
     /// Visits the items whose leaf box contains `p`; `visit` returns false to stop.
@@ -398,7 +405,8 @@ mod tests {
             found.sort();
             let mut ordered = Vec::new();
             let mut last = f64::NEG_INFINITY;
-            bvh.traverse_ordered(&ray, 0.0, f64::INFINITY, |i, e| {
+            let mut heap = Vec::new();
+            bvh.traverse_ordered(&ray, 0.0, f64::INFINITY, &mut heap, |i, e| {
                 assert!(e >= last);
                 last = e;
                 ordered.push(i);

@@ -343,6 +343,9 @@ pub fn sweep_two(
         let iv = &list[i >> 1];
         if i & 1 == 0 { &iv.enter } else { &iv.exit }
     }
+    if a.len() == 1 && b.len() == 1 && single_pair(op, &a[0], &b[0], b_neg, tol, out) {
+        return;
+    }
     let (na, nb) = (2 * a.len(), 2 * b.len());
     let (mut i, mut j) = (0usize, 0usize);
     // Which list the next event comes from: (t, leaf) order (their leaves differ).
@@ -441,6 +444,73 @@ pub fn sweep_two(
     }
 }
 
+/// Two single intervals whose four ends are pairwise more than `tol` apart: every group
+/// of the sweep holds one event, so the sweep reduces to interval arithmetic with each
+/// end's own crossing. Returns false (having written nothing) when some ends are closer,
+/// for the general sweep to decide.
+#[inline]
+fn single_pair(
+    op: Op,
+    a: &Interval,
+    b: &Interval,
+    b_neg: bool,
+    tol: f64,
+    out: &mut impl IntervalSink,
+) -> bool {
+    let (a0, a1, b0, b1) = (a.enter.t, a.exit.t, b.enter.t, b.exit.t);
+    let apart = |x: f64, y: f64| (x - y).abs() > tol;
+    if !(apart(a0, a1)
+        && apart(b0, b1)
+        && apart(a0, b0)
+        && apart(a0, b1)
+        && apart(a1, b0)
+        && apart(a1, b1))
+    {
+        return false;
+    }
+    let flip = |c: Crossing| {
+        if b_neg {
+            Crossing::new(c.t, -c.normal, c.leaf)
+        } else {
+            c
+        }
+    };
+    let disjoint = a1 < b0 || b1 < a0;
+    match op {
+        Op::Intersection => {
+            if !disjoint {
+                let enter = if a0 > b0 { a.enter } else { b.enter };
+                let exit = if a1 < b1 { a.exit } else { b.exit };
+                out.push_interval(Interval::new(enter, exit));
+            }
+        }
+        Op::Union => {
+            if disjoint {
+                let (first, second) = if a0 < b0 { (a, b) } else { (b, a) };
+                out.push_interval(*first);
+                out.push_interval(*second);
+            } else {
+                let enter = if a0 < b0 { a.enter } else { b.enter };
+                let exit = if a1 > b1 { a.exit } else { b.exit };
+                out.push_interval(Interval::new(enter, exit));
+            }
+        }
+        Op::Difference => {
+            if disjoint {
+                out.push_interval(*a);
+            } else {
+                if a0 < b0 {
+                    out.push_interval(Interval::new(a.enter, flip(b.enter)));
+                }
+                if b1 < a1 {
+                    out.push_interval(Interval::new(flip(b.exit), a.exit));
+                }
+            }
+        }
+    }
+    true
+}
+
 /// True if a sorted list is already regular for `tol`: every interval longer than `tol`
 /// and every gap wider.
 pub fn is_regular(list: &[Interval], tol: f64) -> bool {
@@ -493,6 +563,54 @@ mod tests {
 
     fn ts(l: &Intervals) -> Vec<(f64, f64)> {
         l.iter().map(|i| (i.enter.t, i.exit.t)).collect()
+    }
+
+    /// The direct merges (`sweep_lists`, `sweep_two` and its single-pair shortcut) give
+    /// exactly what the reference (events, sort, `sweep`) gives, ties and near-ties included.
+    #[test]
+    fn direct_merges_equal_the_reference() {
+        let mut state = 7u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 33) as f64 / (1u64 << 31) as f64
+        };
+        let tol = 1e-3;
+        for case in 0..20000 {
+            let k = 2 + case % 7;
+            let mut lists: Vec<Vec<Interval>> = Vec::new();
+            for leaf in 0..k as u32 {
+                let mut l = Vec::new();
+                let mut t = (next() * 8.0).floor() * 0.25;
+                for _ in 0..(1 + (next() * 3.0) as usize) {
+                    // Ends on a coarse grid, sometimes nudged by less than tol.
+                    let nudge = if next() < 0.3 {
+                        (next() - 0.5) * tol
+                    } else {
+                        0.0
+                    };
+                    let a = t + nudge;
+                    let b = a + 0.25 * (1.0 + (next() * 4.0).floor());
+                    l.push(iv(a, b, leaf, leaf));
+                    t = b + 0.25 * (1.0 + (next() * 3.0).floor());
+                }
+                lists.push(l);
+            }
+            for op in [Op::Union, Op::Intersection, Op::Difference] {
+                let mut want = Intervals::new();
+                let refs: Vec<&[Interval]> = lists.iter().map(|l| &l[..]).collect();
+                combine(op, &refs, tol, &mut want);
+                let slices: Vec<(&[Interval], bool)> = lists
+                    .iter()
+                    .enumerate()
+                    .map(|(j, l)| (&l[..], op == Op::Difference && j > 0))
+                    .collect();
+                let mut got = Intervals::new();
+                sweep_lists(op, k, &slices, tol, &mut got);
+                assert_eq!(got, want, "{op:?} {lists:?}");
+            }
+        }
     }
 
     #[test]

@@ -7,7 +7,7 @@
 //! booleans drop. A ray *parallel* to an axis (`d = 0` exactly) is inside that slab when
 //! `−h < o < h`; when it lies exactly in a face's plane it is inside only if that face is
 //! *closed*: of each pair of opposite faces exactly one is, the one whose outward world
-//! normal is lexicographically negative ([`super::closed_side`]). Two solids sharing a face
+//! normal is lexicographically negative (its first non-zero component). Two solids sharing a face
 //! have opposite normals there, so a ray running along the shared face belongs to exactly
 //! one of them: the union is solid there, the intersection has no sheet left over. This is
 //! pbrt's and the rasterizers' half-open ("top-left") rule, moved to 3D.

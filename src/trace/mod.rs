@@ -35,7 +35,7 @@ pub use polyhedron::{
     Polyhedron, PolyhedronError, PolyhedronReport, PolyhedronWarning, validate_polyhedron,
 };
 pub use sphere::Sphere;
-pub use tree::{Hit, Leaving, TraceError, TraceWarning, Tracer};
+pub use tree::{Hit, Leaving, TraceError, TraceOptions, TraceWarning, Tracer};
 
 use glam::DVec3;
 

@@ -8,19 +8,31 @@
 //! over the subtracted children of every difference with at least 8.
 //!
 //! Per ray, every node is culled by its box against the part of the ray still of interest
-//! ([`SlabRay::clip`]); each leaf maps the ray into its local frame (`t` is unchanged), asks
-//! its primitive for the intervals of the whole line, and regularizes them; each boolean
-//! node merges its children's lists ([`super::boolean`]) after narrowing:
+//! ([`SlabRay::clip`](crate::accel::SlabRay::clip)); each leaf maps the ray into its local
+//! frame (`t` is unchanged), asks its primitive for the intervals of the whole line, and
+//! regularizes them; each boolean node merges its children's lists ([`super::boolean`])
+//! after narrowing:
 //!
 //! * a difference evaluates its first child, then only the subtracted children that meet
 //!   the span of that result, and returns nothing at once when the first is empty;
 //! * an intersection narrows the span to each child's result in turn and stops at the first
-//!   empty one;
-//! * a union asked only for its first crossing (the root of [`Tracer::closest_hit`]) visits
-//!   children nearest first and shrinks the far end of the span to the first crossing found
-//!   so far (plus a margin of a few tolerances), then merges what it visited, so the result
-//!   does not depend on the visiting order; [`Tracer::occluded`] stops at the first child
-//!   of a union that has material on the segment.
+//!   empty one.
+//!
+//! [`Tracer::closest_hit`] asks the root for its first crossing only, which lets it stop
+//! early (a node asked so is exact up to just past its first crossing after `t_min`):
+//!
+//! * a difference takes its subtracted children off the running result in order of their
+//!   box entry (best-first through its BVH), and stops when the next box starts beyond the
+//!   running result's first crossing;
+//! * a union whose children's boxes all lie away from the ray's start (so the ray starts
+//!   outside every child) visits children nearest first, asks them for their first crossing
+//!   only, and shrinks the far end of the span behind the nearest entry found; a union the
+//!   ray may start inside is evaluated in full;
+//! * either then merges what it visited in one go, so the result does not depend on the
+//!   visiting order.
+//!
+//! [`Tracer::occluded`] stops at the first child of a union that has material on the
+//! segment, and asks other nodes for their first crossing only.
 //!
 //! Lists live in one per-thread stack of intervals, so once it has grown no ray allocates.
 //! Normals stay in the leaves' local frames through the merge (flipping commutes with the
@@ -332,7 +344,7 @@ impl<'t> Tracer<'t> {
 
     /// A length below which two surfaces are one: `MERGE_REL · scale` (world units; the
     /// per-ray tolerance adds the ray origin's magnitude, see
-    /// [`merge_tolerance`](super::boolean::merge_tolerance)).
+    /// [`merge_tolerance`]).
     pub fn epsilon(&self) -> f64 {
         super::MERGE_REL * self.scale
     }
@@ -353,7 +365,7 @@ impl<'t> Tracer<'t> {
     /// [`NO_LEAF`]).
     pub fn intervals(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Intervals) {
         out.clear();
-        if self.root == NONE || !(t_min <= t_max) {
+        if self.root == NONE || !(t_min <= t_max) || !usable(ray) {
             return;
         }
         let q = self.query(ray, t_min, None);
@@ -369,7 +381,7 @@ impl<'t> Tracer<'t> {
     /// As [`intervals`](Self::intervals) for a ray leaving a surface, beyond its `t_min`.
     pub fn intervals_leaving(&self, l: &Leaving, t_max: f64, out: &mut Intervals) {
         out.clear();
-        if self.root == NONE || !(l.t_min <= t_max) {
+        if self.root == NONE || !(l.t_min <= t_max) || !usable(&l.ray) {
             return;
         }
         let q = self.query(&l.ray, l.t_min, Some((l.leaf.0, l.window, l.window_other)));
@@ -415,7 +427,7 @@ impl<'t> Tracer<'t> {
 
     /// The first crossing of the surface with `t_min < t ≤ t_max`.
     pub fn closest_hit(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
-        if self.root == NONE || !(t_min < t_max) {
+        if self.root == NONE || !(t_min < t_max) || !usable(ray) {
             return None;
         }
         let q = self.query(ray, t_min, None);
@@ -424,7 +436,7 @@ impl<'t> Tracer<'t> {
 
     /// The first hit of a ray leaving a surface ([`leaving`](Self::leaving)).
     pub fn closest_hit_leaving(&self, l: &Leaving, t_max: f64) -> Option<Hit> {
-        if self.root == NONE || !(l.t_min < t_max) {
+        if self.root == NONE || !(l.t_min < t_max) || !usable(&l.ray) {
             return None;
         }
         let q = self.query(&l.ray, l.t_min, Some((l.leaf.0, l.window, l.window_other)));
@@ -459,7 +471,7 @@ impl<'t> Tracer<'t> {
     /// True if the segment `(t_min, t_max)` of the ray passes through material (a shadow
     /// ray: it meets a surface, or lies inside the solid).
     pub fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
-        if self.root == NONE || !(t_min < t_max) {
+        if self.root == NONE || !(t_min < t_max) || !usable(ray) {
             return false;
         }
         let q = self.query(ray, t_min, None);
@@ -471,7 +483,7 @@ impl<'t> Tracer<'t> {
 
     /// [`occluded`](Self::occluded) for a ray leaving a surface.
     pub fn occluded_leaving(&self, l: &Leaving, t_max: f64) -> bool {
-        if self.root == NONE || !(l.t_min < t_max) {
+        if self.root == NONE || !(l.t_min < t_max) || !usable(&l.ray) {
             return false;
         }
         let q = self.query(&l.ray, l.t_min, Some((l.leaf.0, l.window, l.window_other)));
@@ -563,4 +575,11 @@ impl<'t> Tracer<'t> {
             }
         }
     }
+}
+
+/// A ray the queries can answer: finite origin, finite non-zero direction (anything else
+/// meets nothing).
+#[inline]
+fn usable(ray: &Ray) -> bool {
+    ray.origin.is_finite() && ray.dir.is_finite() && ray.dir != DVec3::ZERO
 }

@@ -33,6 +33,7 @@ pub(super) struct Scratch {
     pub(super) acc: Vec<Interval>,
     pub(super) acc2: Vec<Interval>,
     pub(super) order: Vec<(f64, u32)>,
+    pub(super) heap: Vec<(f64, u32)>,
 }
 
 pub(super) fn with_scratch<R>(f: impl FnOnce(&mut Scratch) -> R) -> R {
@@ -453,9 +454,16 @@ impl<'t> Tracer<'t> {
         };
         let obase = s.order.len();
         if n.bvh != NONE {
-            self.bvhs[n.bvh as usize].traverse_ordered(&q.slab, lo - q.tol, hi + q.tol, |i, e| {
-                offer(e, rest[i as usize], s)
-            });
+            // The heap lives in `s.heap` while `s` is handed to each child.
+            let mut heap = std::mem::take(&mut s.heap);
+            self.bvhs[n.bvh as usize].traverse_ordered(
+                &q.slab,
+                lo - q.tol,
+                hi + q.tol,
+                &mut heap,
+                |i, e| offer(e, rest[i as usize], s),
+            );
+            s.heap = heap;
         } else {
             self.order_children(NONE, rest, lo, hi, q, s);
             let mut k = obase;
