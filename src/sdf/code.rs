@@ -23,6 +23,21 @@ pub(crate) enum TNode {
 }
 
 impl TNode {
+    /// `a − b − c …` as `max(a, −b, −c, …)`: pushes the negations of the subtrahends
+    /// (indices into `nodes`) and returns the max node over the minuend and them.
+    pub(crate) fn difference(
+        nodes: &mut Vec<TNode>,
+        minuend: u32,
+        subtrahends: impl Iterator<Item = u32>,
+    ) -> TNode {
+        let mut kids = vec![minuend];
+        for s in subtrahends {
+            nodes.push(TNode::Neg(s));
+            kids.push(nodes.len() as u32 - 1);
+        }
+        TNode::Max(kids)
+    }
+
     pub(crate) fn children(&self) -> &[u32] {
         match self {
             TNode::Leaf(_) => &[],

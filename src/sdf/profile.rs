@@ -103,14 +103,11 @@ impl Profile {
                 }
                 PKind::Union(c) => TNode::Min(map(c)),
                 PKind::Intersection(c) => TNode::Max(map(c)),
-                PKind::Difference(c) => {
-                    let mut kids = vec![index[c[0].0 as usize]];
-                    for s in &c[1..] {
-                        nodes.push(TNode::Neg(index[s.0 as usize]));
-                        kids.push(nodes.len() as u32 - 1);
-                    }
-                    TNode::Max(kids)
-                }
+                PKind::Difference(c) => TNode::difference(
+                    &mut nodes,
+                    index[c[0].0 as usize],
+                    c[1..].iter().map(|s| index[s.0 as usize]),
+                ),
             };
             nodes.push(node);
             index[id as usize] = nodes.len() as u32 - 1;

@@ -164,14 +164,11 @@ impl DistanceField {
                     LKind::Leaf(l) => TNode::Leaf(l.0),
                     LKind::Union(c) => TNode::Min(map(c)),
                     LKind::Intersection(c) => TNode::Max(map(c)),
-                    LKind::Difference(c) => {
-                        let mut kids = vec![node_index[c[0].0 as usize]];
-                        for s in &c[1..] {
-                            nodes.push(TNode::Neg(node_index[s.0 as usize]));
-                            kids.push(nodes.len() as u32 - 1);
-                        }
-                        TNode::Max(kids)
-                    }
+                    LKind::Difference(c) => TNode::difference(
+                        &mut nodes,
+                        node_index[c[0].0 as usize],
+                        c[1..].iter().map(|s| node_index[s.0 as usize]),
+                    ),
                 };
                 nodes.push(node);
                 node_index[id as usize] = nodes.len() as u32 - 1;
