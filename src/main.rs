@@ -13,6 +13,8 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+mod cli;
+
 /// Constructive solid geometry in the OpenSCAD language.
 ///
 /// csgkit reads models written in the OpenSCAD language (`.scad`, or OpenSCAD's own `.csg`
