@@ -21,6 +21,7 @@ Run it in the peers' environment (scripts/render-peers-env):
   .venv-render/bin/python bench/cornell_mitsuba.py --res 128 --spp 4 16 64 256 \
       --seeds 1001 1002 1003 1004 1005 --json out.json
   .venv-render/bin/python bench/cornell_mitsuba.py --write-references fixtures/cornell
+  .venv-render/bin/python bench/cornell_mitsuba.py --compare csgkit.exr   # any renderer's image
 """
 
 import argparse
@@ -168,6 +169,8 @@ def main():
     parser.add_argument("--json", help="write all measurements to this file")
     parser.add_argument("--summary", help="merge statistics over seeds into this fixture JSON")
     parser.add_argument("--save-images", help="folder for the rendered EXRs")
+    parser.add_argument("--compare", metavar="EXR",
+                        help="print the metrics of this image (any renderer's) as JSON and stop")
     parser.add_argument("--write-references", metavar="DIR",
                         help="write reference_512.exr and reference_128.exr to DIR and stop")
     args = parser.parse_args()
@@ -175,6 +178,14 @@ def main():
     reference = read_exr_rgb(find_reference(args.reference))
     if reference.shape != (REFERENCE_SIZE, REFERENCE_SIZE, 3):
         sys.exit(f"error: reference is {reference.shape}, expected 512x512 RGB")
+    if args.compare:
+        image = read_exr_rgb(args.compare)
+        if image.shape[0] != image.shape[1]:
+            sys.exit(f"error: {args.compare} is {image.shape[1]}x{image.shape[0]}, expected square")
+        ref = reference_at(reference, image.shape[0])
+        mask = emitter_mask(ref)
+        print(json.dumps({"res": image.shape[0], "mask_rect": mask, **metrics(image, ref, mask)}))
+        return
     if args.write_references:
         for size in (512, 128):
             write_exr_rgb(Path(args.write_references) / f"reference_{size}.exr",

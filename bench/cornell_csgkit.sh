@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# The Cornell box benchmark, csgkit side: renders models/cornell.scad with `csgkit render --mode
+# path` at the sample counts Mitsuba was measured at (fixtures/cornell/mitsuba_rmse.json), measures
+# each image with the same code and metrics (bench/cornell_mitsuba.py --compare), and prints a
+# markdown table beside Mitsuba's figures.
+#   bench/cornell_csgkit.sh                  # 512x512 at 4 16 64 spp, seed 1
+#   RES=128 SPP="16 64" bench/cornell_csgkit.sh
+# Environment: RES (128 or 512), SPP, SEED, MODEL, CSGKIT (default target/release/csgkit), OUT (images).
+# Needs .venv-render (scripts/render-peers-env) and a release build with `csgkit render`.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+RES=${RES:-512}
+SPP=${SPP:-4 16 64}
+SEED=${SEED:-1}
+CSGKIT=${CSGKIT:-target/release/csgkit}
+OUT=${OUT:-$(mktemp -d -t cornell.XXXXXX)}
+PY=.venv-render/bin/python
+MODEL=${MODEL:-models/cornell.scad}
+FIXTURE=fixtures/cornell/mitsuba_rmse.json
+
+[ -x "$PY" ] || { echo "error: $PY missing; run scripts/render-peers-env" >&2; exit 1; }
+[ -f "$MODEL" ] || { echo "error: $MODEL missing" >&2; exit 1; }
+"$CSGKIT" render --help >/dev/null 2>&1 || {
+    echo "error: '$CSGKIT render' not available; build with: cargo build --release" >&2
+    exit 1
+}
+mkdir -p "$OUT"
+
+echo "Cornell box ${RES}x${RES}, csgkit path vs Mitsuba 3 scalar_rgb (fixture); $(nproc) CPUs" \
+    "($(lscpu | sed -n 's/^Model name: *//p')), $(uptime | sed 's/.*load average/load average/')"
+echo
+echo "| spp | csgkit wall s | CPU s | M samples / wall s | M samples / CPU s | rmse_clamped | rmse_masked | bias |" \
+    "Mitsuba M samples / CPU s | Mitsuba rmse_clamped (mean [min, max]) | Mitsuba rmse_masked max |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
+for spp in $SPP; do
+    image="$OUT/csgkit_${RES}_${spp}.exr"
+    TIMEFORMAT='%R %U %S'
+    timing=$({ time "$CSGKIT" render "$MODEL" -o "$image" --width "$RES" --height "$RES" \
+        --mode path --spp "$spp" --seed "$SEED" --quiet >"$OUT/csgkit_${spp}.log" 2>&1; } 2>&1) || {
+        echo "error: csgkit render failed, see $OUT/csgkit_${spp}.log" >&2
+        exit 1
+    }
+    "$PY" bench/cornell_mitsuba.py --compare "$image" >"$OUT/metrics_${spp}.json"
+    "$PY" - "$FIXTURE" "$OUT/metrics_${spp}.json" "$RES" "$spp" "$timing" <<'PY'
+import json, sys
+fixture, metrics, res, spp, timing = sys.argv[1:]
+m = json.load(open(metrics))
+wall, user, system = map(float, timing.split())
+wall = max(wall, 1e-3)
+cpu = max(user + system, 1e-3)
+samples = int(res) ** 2 * int(spp)
+peer = json.load(open(fixture))["mitsuba_runs"].get(f"{res}x{res}@{spp}spp")
+if peer:
+    r = peer["rmse_clamped"]
+    peer_cells = (f"{peer['samples_per_cpu_second']['mean'] / 1e6:.3f} | {r['mean']:.5f} "
+                  f"[{r['min']:.5f}, {r['max']:.5f}] | {peer['rmse_masked']['max']:.5f}")
+else:
+    peer_cells = "not measured | | "
+print(f"| {spp} | {wall:.2f} | {cpu:.2f} | {samples / wall / 1e6:.3f} | {samples / cpu / 1e6:.3f} | "
+      f"{m['rmse_clamped']:.5f} | {m['rmse_masked']:.5f} | {m['bias']:.4f} | {peer_cells} |")
+PY
+done
+echo
+echo "images and logs: $OUT"
