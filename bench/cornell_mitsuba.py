@@ -56,8 +56,12 @@ def find_reference(explicit):
 
 def read_exr_rgb(path):
     channels = OpenEXR.File(str(path)).channels()
-    if "RGB" in channels:
-        return channels["RGB"].pixels.astype(np.float64)
+    for grouped in ("RGB", "RGBA"):
+        if grouped in channels:
+            return channels[grouped].pixels[..., :3].astype(np.float64)
+    missing = [c for c in "RGB" if c not in channels]
+    if missing:
+        sys.exit(f"error: {path} has channels {sorted(channels)}, expected R, G and B")
     return np.stack([channels[c].pixels for c in "RGB"], axis=-1).astype(np.float64)
 
 
