@@ -5,6 +5,7 @@
 # markdown table beside Mitsuba's figures.
 #   bench/cornell_csgkit.sh                  # 512x512 at 4 16 64 spp, seed 1
 #   RES=128 SPP="16 64" bench/cornell_csgkit.sh
+# Wall and CPU seconds are of the whole command; csgkit's own --json "seconds" is shown too.
 # Environment: RES (128 or 512), SPP, SEED, MODEL, CSGKIT (default target/release/csgkit), OUT (images).
 # Needs .venv-render (scripts/render-peers-env) and a release build with `csgkit render`.
 set -euo pipefail
@@ -29,21 +30,27 @@ mkdir -p "$OUT"
 echo "Cornell box ${RES}x${RES}, csgkit path vs Mitsuba 3 scalar_rgb (fixture); $(nproc) CPUs" \
     "($(lscpu | sed -n 's/^Model name: *//p')), $(uptime | sed 's/.*load average/load average/')"
 echo
-echo "| spp | csgkit wall s | CPU s | M samples / wall s | M samples / CPU s | rmse_clamped | rmse_masked | bias |" \
+echo "| spp | csgkit wall s | its --json seconds | CPU s | M samples / wall s | M samples / CPU s | rmse_clamped | rmse_masked | bias |" \
     "Mitsuba M samples / CPU s | Mitsuba rmse_clamped (mean [min, max]) | Mitsuba rmse_masked max |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
 for spp in $SPP; do
     image="$OUT/csgkit_${RES}_${spp}.exr"
     TIMEFORMAT='%R %U %S'
     timing=$({ time "$CSGKIT" render "$MODEL" -o "$image" --width "$RES" --height "$RES" \
-        --mode path --spp "$spp" --seed "$SEED" --quiet >"$OUT/csgkit_${spp}.log" 2>&1; } 2>&1) || {
+        --mode path --spp "$spp" --seed "$SEED" --quiet --json >"$OUT/csgkit_${spp}.json" \
+        2>"$OUT/csgkit_${spp}.log"; } 2>&1) || {
         echo "error: csgkit render failed, see $OUT/csgkit_${spp}.log" >&2
         exit 1
     }
     "$PY" bench/cornell_mitsuba.py --compare "$image" >"$OUT/metrics_${spp}.json"
-    "$PY" - "$FIXTURE" "$OUT/metrics_${spp}.json" "$RES" "$spp" "$timing" <<'PY'
+    "$PY" - "$FIXTURE" "$OUT/metrics_${spp}.json" "$RES" "$spp" "$timing" "$OUT/csgkit_${spp}.json" <<'PY'
 import json, sys
-fixture, metrics, res, spp, timing = sys.argv[1:]
+fixture, metrics, res, spp, timing, report = sys.argv[1:]
+try:  # csgkit's own render time (--json "seconds"), without process start and parsing
+    own = float(json.loads(open(report).read().strip().splitlines()[-1])["seconds"])
+    own_cell = f"{own:.2f}"
+except (OSError, ValueError, KeyError, IndexError, TypeError):
+    own_cell = "n/a"
 m = json.load(open(metrics))
 wall, user, system = map(float, timing.split())
 wall = max(wall, 1e-3)
@@ -56,7 +63,7 @@ if peer:
                   f"[{r['min']:.5f}, {r['max']:.5f}] | {peer['rmse_masked']['max']:.5f}")
 else:
     peer_cells = "not measured | | "
-print(f"| {spp} | {wall:.2f} | {cpu:.2f} | {samples / wall / 1e6:.3f} | {samples / cpu / 1e6:.3f} | "
+print(f"| {spp} | {wall:.2f} | {own_cell} | {cpu:.2f} | {samples / wall / 1e6:.3f} | {samples / cpu / 1e6:.3f} | "
       f"{m['rmse_clamped']:.5f} | {m['rmse_masked']:.5f} | {m['bias']:.4f} | {peer_cells} |")
 PY
 done
