@@ -6,6 +6,9 @@
 
 pub mod atomic;
 pub mod csg_text;
+pub mod gltf;
+pub mod mesh_format;
+pub mod stl;
 pub mod tree_json;
 
 pub use csg_text::{CsgDialect, write_csg};

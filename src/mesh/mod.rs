@@ -11,3 +11,4 @@
 mod indexed;
 
 pub use indexed::{IndexedMesh, Part};
+pub mod validate;

@@ -1,0 +1,683 @@
+//! The checks every mesh passes before it is written, and that `csgkit check` runs on any
+//! mesh: closed, edge- and vertex-manifold, consistently and outward oriented, no
+//! degenerate triangles, no self-intersections; plus volume, area, shells and genus.
+//!
+//! Definitions (all on vertices welded by exact position first, so that two indices at the
+//! same point are one vertex, as they are after an STL round trip):
+//! * An *edge* is an unordered pair of vertices used by a triangle side. Used by one
+//!   triangle it is *open*; by more than two, *non-manifold*; by two that run it in the same
+//!   direction, *misoriented* (the two are not consistently oriented).
+//! * A vertex is *non-manifold* when its triangles form more than one fan (two cubes
+//!   touching at a corner). Vertices on non-manifold edges are not counted again.
+//! * A triangle is *degenerate* when two corners are the same vertex, or its corners are
+//!   exactly collinear (exact `orient2d` in all three coordinate planes), or its height
+//!   over its longest side is at most `16 ε M` (`ε` = 2⁻⁵², `M` the largest absolute
+//!   coordinate of the mesh): a height that the rounding of `f64` coordinates of size `M`
+//!   (and of the cross product computing it) cannot tell from zero. The threshold scales
+//!   with the model, so a mesh in nanometres or in kilometres is judged the same.
+//! * Two triangles *self-intersect* when they share a point they are not allowed to share:
+//!   any point if they have no vertex in common, a point other than the shared vertex, or
+//!   beyond the shared edge (a flat fold). Candidates come from a BVH over triangle boxes
+//!   (`accel::triangles`), decisions from exact predicates (`validate::intersect`).
+//!   Degenerate triangles are reported as such and left out of this test.
+//! * A closed shell (a component connected through edges) must enclose positive volume,
+//!   unless it lies inside an odd number of other shells (a cavity), where it must be
+//!   negative. Nesting is decided by the winding number of one point of the shell with
+//!   respect to each other closed shell whose box holds it (solid angles, van Oosterom &
+//!   Strackee 1983); intersecting shells are reported as self-intersections anyway.
+//! * `genus` is the sum over shells of `(2 − χ)/2`, `χ = V − E + F`, given only when the
+//!   mesh is closed and manifold (manifold3d's `Genus()` of the whole mesh is
+//!   `genus − shells + 1`).
+//!
+//! Volume by the divergence theorem, area as the sum of triangle areas. Knows nothing of
+//! files, of the mesher or of the solid the mesh came from.
+
+mod intersect;
+
+use std::collections::HashMap;
+use std::fmt;
+
+use glam::DVec3;
+use rayon::prelude::*;
+
+use super::IndexedMesh;
+use crate::accel::triangles::{TriangleBvh, triangle_box};
+
+/// Self-intersecting pairs beyond this many are not listed (a hopeless mesh would
+/// otherwise need memory quadratic in its size); the report says it stopped.
+pub const MAX_LISTED_PAIRS: usize = 100_000;
+
+/// Height threshold factor of degenerate triangles, in units of `ε M` (see module docs).
+const DEGENERATE_HEIGHT_ULPS: f64 = 16.0;
+
+/// An edge that is open, non-manifold or misoriented.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EdgeIssue {
+    /// The two vertices (welded indices into the mesh's positions).
+    pub vertices: [u32; 2],
+    /// How many triangles use the edge.
+    pub triangles: usize,
+    /// Midpoint of the edge, in model units.
+    pub at: [f64; 3],
+}
+
+/// A non-manifold vertex.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VertexIssue {
+    pub vertex: u32,
+    /// Number of separate triangle fans around it.
+    pub fans: usize,
+    pub at: [f64; 3],
+}
+
+/// A degenerate or invalid triangle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TriangleIssue {
+    pub triangle: usize,
+    /// Centroid (or the first finite corner of an invalid triangle).
+    pub at: [f64; 3],
+}
+
+/// Two triangles that intersect where they must not.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PairIssue {
+    pub triangles: [usize; 2],
+    /// Centroid of the first triangle.
+    pub at: [f64; 3],
+}
+
+/// A closed shell whose orientation is inside out for its nesting.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShellIssue {
+    pub shell: usize,
+    /// Its signed volume.
+    pub volume: f64,
+    /// Number of other shells it lies in.
+    pub depth: usize,
+    /// A point of the shell.
+    pub at: [f64; 3],
+}
+
+/// What [`validate`] found. Every problem carries a location in model units.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MeshReport {
+    pub triangles: usize,
+    /// Distinct vertices used by triangles, after welding by position.
+    pub vertices: usize,
+    /// Triangles with a vertex index out of range or a non-finite coordinate (left out of
+    /// every other check).
+    pub invalid_triangles: Vec<TriangleIssue>,
+    pub open_edges: Vec<EdgeIssue>,
+    pub non_manifold_edges: Vec<EdgeIssue>,
+    pub misoriented_edges: Vec<EdgeIssue>,
+    pub non_manifold_vertices: Vec<VertexIssue>,
+    pub degenerate_triangles: Vec<TriangleIssue>,
+    pub self_intersections: Vec<PairIssue>,
+    /// True if listing stopped at [`MAX_LISTED_PAIRS`].
+    pub self_intersections_truncated: bool,
+    pub inverted_shells: Vec<ShellIssue>,
+    /// Signed volume (divergence theorem), model units cubed.
+    pub volume: f64,
+    pub area: f64,
+    /// Connected components through edges.
+    pub shells: usize,
+    /// Sum of the shells' genera; `None` unless closed and manifold.
+    pub genus: Option<i64>,
+    /// Smallest box holding every valid triangle, `None` without triangles.
+    pub bbox: Option<([f64; 3], [f64; 3])>,
+}
+
+impl MeshReport {
+    /// True if a slicer can take the mesh as it is: at least one triangle, no problem of
+    /// any kind, positive volume.
+    pub fn is_printable(&self) -> bool {
+        self.triangles > 0 && self.problem_count() == 0 && self.volume > 0.0
+    }
+
+    /// Number of problems of all kinds.
+    pub fn problem_count(&self) -> usize {
+        self.invalid_triangles.len()
+            + self.open_edges.len()
+            + self.non_manifold_edges.len()
+            + self.misoriented_edges.len()
+            + self.non_manifold_vertices.len()
+            + self.degenerate_triangles.len()
+            + self.self_intersections.len()
+            + self.inverted_shells.len()
+    }
+
+    /// True if every edge is in exactly two triangles.
+    pub fn is_closed(&self) -> bool {
+        self.open_edges.is_empty() && self.non_manifold_edges.is_empty()
+    }
+}
+
+/// Checks a mesh (see the module docs for what each check means).
+pub fn validate(mesh: &IndexedMesh) -> MeshReport {
+    let weld = weld_by_position(&mesh.positions);
+    let mut report = MeshReport {
+        triangles: mesh.triangles.len(),
+        ..MeshReport::default()
+    };
+    // Triangles over welded vertices; None for invalid ones.
+    let tris: Vec<Option<[u32; 3]>> = mesh
+        .triangles
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            let ok = t.iter().all(|&v| {
+                (v as usize) < mesh.positions.len()
+                    && mesh.positions[v as usize].iter().all(|c| c.is_finite())
+            });
+            if ok {
+                Some(t.map(|v| weld[v as usize]))
+            } else {
+                report.invalid_triangles.push(TriangleIssue {
+                    triangle: i,
+                    at: first_finite_corner(mesh, t),
+                });
+                None
+            }
+        })
+        .collect();
+    let pos = |v: u32| DVec3::from_array(mesh.positions[v as usize]);
+    let corners = |t: &[u32; 3]| [pos(t[0]), pos(t[1]), pos(t[2])];
+
+    let mut lo = DVec3::INFINITY;
+    let mut hi = DVec3::NEG_INFINITY;
+    for t in tris.iter().flatten() {
+        for p in corners(t) {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+    }
+    if lo.cmple(hi).all() {
+        report.bbox = Some((lo.to_array(), hi.to_array()));
+    }
+    let magnitude = lo.abs().max(hi.abs()).max_element();
+    let min_height = DEGENERATE_HEIGHT_ULPS * f64::EPSILON * magnitude;
+
+    // Volumes about the box centre (less cancellation far from the origin), divided by 6
+    // once at the end (the unit cube's volume is then exactly 1).
+    let origin = if report.bbox.is_some() {
+        (lo + hi) * 0.5
+    } else {
+        DVec3::ZERO
+    };
+    let mut six_volume = 0.0;
+    let mut degenerate = vec![false; tris.len()];
+    for (i, t) in tris.iter().enumerate() {
+        let Some(t) = t else { continue };
+        let [a, b, c] = corners(t);
+        let cross = (b - a).cross(c - a);
+        report.area += 0.5 * cross.length();
+        six_volume += (a - origin).dot((b - origin).cross(c - origin));
+        if is_degenerate(t, &[a, b, c], cross, min_height) {
+            degenerate[i] = true;
+            report.degenerate_triangles.push(TriangleIssue {
+                triangle: i,
+                at: ((a + b + c) / 3.0).to_array(),
+            });
+        }
+    }
+
+    report.volume = six_volume / 6.0;
+
+    let topo = Topology::build(&tris);
+    report.vertices = topo.vertex_count;
+    for e in &topo.edges {
+        let issue = || EdgeIssue {
+            vertices: [e.lo, e.hi],
+            triangles: e.uses,
+            at: ((pos(e.lo) + pos(e.hi)) * 0.5).to_array(),
+        };
+        match e.kind {
+            EdgeKind::Manifold => {}
+            EdgeKind::Open => report.open_edges.push(issue()),
+            EdgeKind::NonManifold => report.non_manifold_edges.push(issue()),
+            EdgeKind::Misoriented => report.misoriented_edges.push(issue()),
+        }
+    }
+    for &(v, fans) in &topo.pinched_vertices {
+        report.non_manifold_vertices.push(VertexIssue {
+            vertex: v,
+            fans,
+            at: pos(v).to_array(),
+        });
+    }
+    report.shells = topo.shells.len();
+
+    let all_corners: Vec<[[f64; 3]; 3]> = tris
+        .iter()
+        .enumerate()
+        .map(|(i, t)| match t {
+            Some(t) if !degenerate[i] => corners(t).map(|p| p.to_array()),
+            _ => [[f64::NAN; 3]; 3],
+        })
+        .collect();
+    let (pairs, truncated) = self_intersections(&tris, &degenerate, &all_corners);
+    report.self_intersections = pairs;
+    report.self_intersections_truncated = truncated;
+
+    let manifold = report.is_closed()
+        && report.misoriented_edges.is_empty()
+        && report.non_manifold_vertices.is_empty();
+    if manifold && !topo.shells.is_empty() {
+        report.genus = Some(topo.shells.iter().map(|s| s.genus()).sum());
+    }
+    report.inverted_shells = inverted_shells(&topo, &all_corners);
+    report
+}
+
+/// Maps every index to the first index with the same exact position (`-0 = +0`).
+fn weld_by_position(positions: &[[f64; 3]]) -> Vec<u32> {
+    let mut first: HashMap<[u64; 3], u32> = HashMap::with_capacity(positions.len());
+    positions
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let key = p.map(|c| (c + 0.0).to_bits());
+            *first.entry(key).or_insert(i as u32)
+        })
+        .collect()
+}
+
+fn first_finite_corner(mesh: &IndexedMesh, t: &[u32; 3]) -> [f64; 3] {
+    t.iter()
+        .filter_map(|&v| mesh.positions.get(v as usize))
+        .find(|p| p.iter().all(|c| c.is_finite()))
+        .copied()
+        .unwrap_or([0.0; 3])
+}
+
+fn is_degenerate(t: &[u32; 3], p: &[DVec3; 3], cross: DVec3, min_height: f64) -> bool {
+    if t[0] == t[1] || t[1] == t[2] || t[2] == t[0] {
+        return true;
+    }
+    let arr = p.map(|q| q.to_array());
+    let collinear = [(0, 1), (1, 2), (2, 0)].iter().all(|&(u, v)| {
+        let c = |q: &[f64; 3]| robust::Coord { x: q[u], y: q[v] };
+        robust::orient2d(c(&arr[0]), c(&arr[1]), c(&arr[2])) == 0.0
+    });
+    let longest = (p[1] - p[0])
+        .length()
+        .max((p[2] - p[1]).length())
+        .max((p[0] - p[2]).length());
+    collinear || cross.length() <= min_height * longest
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum EdgeKind {
+    Manifold,
+    Open,
+    NonManifold,
+    Misoriented,
+}
+
+#[derive(Debug, Clone)]
+struct Edge {
+    lo: u32,
+    hi: u32,
+    uses: usize,
+    kind: EdgeKind,
+}
+
+#[derive(Debug, Clone, Default)]
+struct Shell {
+    triangles: Vec<usize>,
+    vertices: usize,
+    edges: usize,
+    /// Closed, every edge manifold and consistently oriented.
+    sound: bool,
+}
+
+impl Shell {
+    fn genus(&self) -> i64 {
+        let chi = self.vertices as i64 - self.edges as i64 + self.triangles.len() as i64;
+        (2 - chi) / 2
+    }
+}
+
+/// Edges, fans and shells of the valid triangles (with a repeated vertex left out).
+struct Topology {
+    edges: Vec<Edge>,
+    /// Vertices with more than one fan, and the count.
+    pinched_vertices: Vec<(u32, usize)>,
+    shells: Vec<Shell>,
+    vertex_count: usize,
+}
+
+struct UnionFind(Vec<u32>);
+
+impl UnionFind {
+    fn new(n: usize) -> UnionFind {
+        UnionFind((0..n as u32).collect())
+    }
+    fn find(&mut self, mut x: u32) -> u32 {
+        while self.0[x as usize] != x {
+            let up = self.0[self.0[x as usize] as usize];
+            self.0[x as usize] = up;
+            x = up;
+        }
+        x
+    }
+    fn union(&mut self, a: u32, b: u32) {
+        let (a, b) = (self.find(a), self.find(b));
+        if a != b {
+            self.0[a.max(b) as usize] = a.min(b);
+        }
+    }
+}
+
+impl Topology {
+    fn build(tris: &[Option<[u32; 3]>]) -> Topology {
+        let usable = |i: usize| -> Option<[u32; 3]> {
+            let t = tris[i]?;
+            let repeated = t[0] == t[1] || t[1] == t[2] || t[2] == t[0];
+            (!repeated).then_some(t)
+        };
+        // Directed sides (lo, hi, triangle, corner of lo, runs lo→hi), sorted by edge.
+        let mut sides: Vec<(u32, u32, u32, u8, bool)> = Vec::with_capacity(tris.len() * 3);
+        for i in 0..tris.len() {
+            let Some(t) = usable(i) else { continue };
+            for k in 0..3 {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                let (lo_corner, hi_corner) = (k as u8, ((k + 1) % 3) as u8);
+                if a < b {
+                    sides.push((a, b, i as u32, lo_corner, true));
+                } else {
+                    sides.push((b, a, i as u32, hi_corner, false));
+                }
+            }
+        }
+        sides.sort_unstable();
+        let corner = |tri: u32, k: u8| tri * 3 + k as u32;
+        let mut shells_uf = UnionFind::new(tris.len());
+        let mut fans_uf = UnionFind::new(tris.len() * 3);
+        let mut edges = Vec::new();
+        let mut on_bad_edge: Vec<u32> = Vec::new();
+        let mut start = 0;
+        while start < sides.len() {
+            let (lo, hi) = (sides[start].0, sides[start].1);
+            let mut end = start;
+            while end < sides.len() && sides[end].0 == lo && sides[end].1 == hi {
+                end += 1;
+            }
+            let group = &sides[start..end];
+            for s in &group[1..] {
+                shells_uf.union(group[0].2, s.2);
+            }
+            let kind = match group.len() {
+                1 => EdgeKind::Open,
+                2 if group[0].4 == group[1].4 => EdgeKind::Misoriented,
+                2 => EdgeKind::Manifold,
+                _ => EdgeKind::NonManifold,
+            };
+            if group.len() == 2 {
+                // The two triangles are one fan at both ends of the edge.
+                let (t0, t1) = (group[0].2, group[1].2);
+                let (k0, k1) = (group[0].3, group[1].3);
+                fans_uf.union(corner(t0, k0), corner(t1, k1));
+                let other = |tri: u32, k: u8| {
+                    let t = tris[tri as usize].expect("usable");
+                    (0..3u8)
+                        .find(|&j| j != k && t[j as usize] == hi)
+                        .unwrap_or(k)
+                };
+                fans_uf.union(corner(t0, other(t0, k0)), corner(t1, other(t1, k1)));
+            } else if group.len() > 2 {
+                on_bad_edge.extend([lo, hi]);
+            }
+            edges.push(Edge {
+                lo,
+                hi,
+                uses: group.len(),
+                kind,
+            });
+            start = end;
+        }
+        on_bad_edge.sort_unstable();
+        on_bad_edge.dedup();
+
+        // Fans per vertex: distinct corner roots among its corners.
+        let mut vertex_fans: Vec<(u32, u32)> = Vec::new();
+        for i in 0..tris.len() {
+            let Some(t) = usable(i) else { continue };
+            for k in 0..3u8 {
+                vertex_fans.push((t[k as usize], fans_uf.find(corner(i as u32, k))));
+            }
+        }
+        vertex_fans.sort_unstable();
+        vertex_fans.dedup();
+        let mut pinched_vertices = Vec::new();
+        let mut vertex_count = 0;
+        for run in vertex_fans.chunk_by(|a, b| a.0 == b.0) {
+            vertex_count += 1;
+            let v = run[0].0;
+            if run.len() > 1 && on_bad_edge.binary_search(&v).is_err() {
+                pinched_vertices.push((v, run.len()));
+            }
+        }
+
+        let shells = Self::shells(tris, &usable, &mut shells_uf, &edges, &sides);
+        Topology {
+            edges,
+            pinched_vertices,
+            shells,
+            vertex_count,
+        }
+    }
+
+    fn shells(
+        tris: &[Option<[u32; 3]>],
+        usable: &dyn Fn(usize) -> Option<[u32; 3]>,
+        uf: &mut UnionFind,
+        edges: &[Edge],
+        sides: &[(u32, u32, u32, u8, bool)],
+    ) -> Vec<Shell> {
+        let mut shell_of_root: HashMap<u32, usize> = HashMap::new();
+        let mut shells: Vec<Shell> = Vec::new();
+        let mut shell_of_tri = vec![usize::MAX; tris.len()];
+        let mut verts: Vec<(usize, u32)> = Vec::new();
+        for (i, slot) in shell_of_tri.iter_mut().enumerate() {
+            let Some(t) = usable(i) else { continue };
+            let root = uf.find(i as u32);
+            let s = *shell_of_root.entry(root).or_insert_with(|| {
+                shells.push(Shell {
+                    sound: true,
+                    ..Shell::default()
+                });
+                shells.len() - 1
+            });
+            *slot = s;
+            shells[s].triangles.push(i);
+            verts.extend(t.iter().map(|&v| (s, v)));
+        }
+        verts.sort_unstable();
+        verts.dedup();
+        for &(s, _) in &verts {
+            shells[s].vertices += 1;
+        }
+        // Each edge belongs to the shell of its first side's triangle.
+        let mut k = 0;
+        for e in edges {
+            let s = shell_of_tri[sides[k].2 as usize];
+            shells[s].edges += 1;
+            if e.kind != EdgeKind::Manifold {
+                shells[s].sound = false;
+            }
+            k += e.uses;
+        }
+        shells
+    }
+}
+
+/// Exact self-intersection test of all candidate pairs, in chunks so that listing can
+/// stop at [`MAX_LISTED_PAIRS`] with the same result for any thread count.
+fn self_intersections(
+    tris: &[Option<[u32; 3]>],
+    degenerate: &[bool],
+    corners: &[[[f64; 3]; 3]],
+) -> (Vec<PairIssue>, bool) {
+    const CHUNK: usize = 4096;
+    let bvh = TriangleBvh::build(corners);
+    let tested: Vec<usize> = (0..tris.len())
+        .filter(|&i| tris[i].is_some() && !degenerate[i])
+        .collect();
+    let mut found = Vec::new();
+    for chunk in tested.chunks(CHUNK) {
+        let part: Vec<PairIssue> = chunk
+            .par_iter()
+            .flat_map_iter(|&i| {
+                let mut hits = Vec::new();
+                let t = tris[i].expect("tested");
+                bvh.for_each_meeting(&triangle_box(&corners[i]), |j| {
+                    let j = j as usize;
+                    if j > i
+                        && pair_intersects(&t, &corners[i], &tris[j].expect("in bvh"), &corners[j])
+                    {
+                        hits.push(j);
+                    }
+                });
+                hits.sort_unstable();
+                let at = centroid(&corners[i]);
+                hits.into_iter().map(move |j| PairIssue {
+                    triangles: [i, j],
+                    at,
+                })
+            })
+            .collect();
+        found.extend(part);
+        if found.len() > MAX_LISTED_PAIRS {
+            found.truncate(MAX_LISTED_PAIRS);
+            return (found, true);
+        }
+    }
+    (found, false)
+}
+
+fn centroid(c: &[[f64; 3]; 3]) -> [f64; 3] {
+    [0, 1, 2].map(|k| (c[0][k] + c[1][k] + c[2][k]) / 3.0)
+}
+
+/// Decides one candidate pair by the vertices it shares.
+fn pair_intersects(t: &[u32; 3], tc: &[[f64; 3]; 3], u: &[u32; 3], uc: &[[f64; 3]; 3]) -> bool {
+    let shared: Vec<(usize, usize)> = (0..3)
+        .flat_map(|a| (0..3).map(move |b| (a, b)))
+        .filter(|&(a, b)| t[a] == u[b])
+        .collect();
+    match shared.len() {
+        0 => intersect::triangles_meet(tc, uc),
+        1 => {
+            let (a, b) = shared[0];
+            intersect::meet_beyond_corner(
+                &tc[a],
+                &tc[(a + 1) % 3],
+                &tc[(a + 2) % 3],
+                &uc[(b + 1) % 3],
+                &uc[(b + 2) % 3],
+            )
+        }
+        2 => {
+            let (a0, b0) = shared[0];
+            let (a1, b1) = shared[1];
+            let ta = 3 - a0 - a1;
+            let ub = 3 - b0 - b1;
+            intersect::meet_beyond_edge(&tc[a0], &tc[a1], &tc[ta], &uc[ub])
+        }
+        // The same three vertices: the triangles coincide.
+        _ => true,
+    }
+}
+
+/// Closed shells whose signed volume has the wrong sign for their nesting depth.
+fn inverted_shells(topo: &Topology, corners: &[[[f64; 3]; 3]]) -> Vec<ShellIssue> {
+    struct Closed {
+        shell: usize,
+        volume: f64,
+        lo: DVec3,
+        hi: DVec3,
+        probe: Option<DVec3>,
+    }
+    let closed: Vec<Closed> = topo
+        .shells
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.sound)
+        .map(|(k, s)| {
+            let (mut lo, mut hi, mut volume) = (DVec3::INFINITY, DVec3::NEG_INFINITY, 0.0);
+            let mut probe = None;
+            // Any fixed point works for a closed shell; one of its corners keeps it local.
+            let mut origin: Option<DVec3> = None;
+            for &i in &s.triangles {
+                let c = corners[i];
+                if c[0][0].is_nan() {
+                    continue;
+                }
+                let [a, b, d] = c.map(DVec3::from_array);
+                let o = *origin.get_or_insert(a);
+                volume += (a - o).dot((b - o).cross(d - o));
+                lo = lo.min(a).min(b).min(d);
+                hi = hi.max(a).max(b).max(d);
+                probe.get_or_insert(DVec3::from_array(centroid(&c)));
+            }
+            Closed {
+                shell: k,
+                volume: volume / 6.0,
+                lo,
+                hi,
+                probe,
+            }
+        })
+        .collect();
+    let mut issues = Vec::new();
+    for s in &closed {
+        let Some(p) = s.probe else { continue };
+        let depth = closed
+            .iter()
+            .filter(|o| o.shell != s.shell && o.lo.cmple(p).all() && p.cmple(o.hi).all())
+            .filter(|o| {
+                let w = winding_number(p, &topo.shells[o.shell].triangles, corners);
+                w.abs() > 0.5
+            })
+            .count();
+        let want_positive = depth % 2 == 0;
+        if (s.volume > 0.0) != want_positive || s.volume == 0.0 {
+            issues.push(ShellIssue {
+                shell: s.shell,
+                volume: s.volume,
+                depth,
+                at: p.to_array(),
+            });
+        }
+    }
+    issues
+}
+
+/// Generalized winding number of `p` with respect to the listed triangles.
+fn winding_number(p: DVec3, triangles: &[usize], corners: &[[[f64; 3]; 3]]) -> f64 {
+    let mut sum = 0.0;
+    for &i in triangles {
+        let c = corners[i];
+        if c[0][0].is_nan() {
+            continue;
+        }
+        let [a, b, d] = c.map(|q| DVec3::from_array(q) - p);
+        let (la, lb, ld) = (a.length(), b.length(), d.length());
+        let num = a.dot(b.cross(d));
+        let den = la * lb * ld + a.dot(b) * ld + a.dot(d) * lb + b.dot(d) * la;
+        sum += 2.0 * num.atan2(den);
+    }
+    sum / (4.0 * std::f64::consts::PI)
+}
+
+impl fmt::Display for MeshReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        display::write_report(self, f)
+    }
+}
+
+mod display;
+
+#[cfg(test)]
+mod tests;

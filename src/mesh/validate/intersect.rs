@@ -1,0 +1,274 @@
+//! Exact triangle–triangle intersection tests for the validator.
+//!
+//! Every decision is a sign of Shewchuk's adaptive `orient3d` / `orient2d` (the `robust`
+//! crate: "Adaptive Precision Floating-Point Arithmetic and Fast Robust Geometric
+//! Predicates", 1997), which are exact for all finite `f64` inputs whose products neither
+//! overflow nor underflow (any coordinate of an `f32` STL qualifies). No point is ever
+//! constructed, so nothing is rounded.
+//!
+//! Two closed triangles meet iff an edge of one meets the other (the ends of the segment
+//! where they meet lie on the boundary of one of them; in the coplanar case one either
+//! holds the other's corners or their edges cross). Triangles of a mesh that share corners
+//! are allowed to meet there: sharing an edge they may only meet along it (they must not
+//! fold flat onto each other); sharing one corner `p` they may only meet at `p`, which is
+//! decided on the two wedges at `p` (near `p` a triangle *is* its wedge, and the meeting
+//! set of two convex sets through `p` is more than `p` iff it is so near `p`).
+//!
+//! Callers pass non-degenerate triangles (exactly non-collinear corners). Knows nothing of
+//! meshes: triangles are three points, sharing is given by the caller.
+
+use robust::{Coord, Coord3D, orient2d, orient3d};
+
+type P = [f64; 3];
+
+fn c3(p: &P) -> Coord3D<f64> {
+    Coord3D {
+        x: p[0],
+        y: p[1],
+        z: p[2],
+    }
+}
+
+/// Sign of the volume of `(a, b, c, d)`: positive when `d` is below the plane of `a, b, c`
+/// seen with `a, b, c` counter-clockwise (Shewchuk's convention).
+fn orient(a: &P, b: &P, c: &P, d: &P) -> i8 {
+    sign(orient3d(c3(a), c3(b), c3(c), c3(d)))
+}
+
+fn sign(x: f64) -> i8 {
+    if x > 0.0 {
+        1
+    } else if x < 0.0 {
+        -1
+    } else {
+        0
+    }
+}
+
+/// A projection of 3D points onto the coordinate plane that drops one axis.
+#[derive(Clone, Copy)]
+struct Plane2 {
+    u: usize,
+    v: usize,
+}
+
+impl Plane2 {
+    /// The projection in which the triangle keeps the largest area; for a non-degenerate
+    /// triangle its projected orientation is then exactly non-zero.
+    fn for_triangle(t: &[P; 3]) -> Plane2 {
+        let mut best = (Plane2 { u: 0, v: 1 }, 0.0f64);
+        for (u, v) in [(0, 1), (1, 2), (2, 0)] {
+            let pl = Plane2 { u, v };
+            let o = pl.orient_raw(&t[0], &t[1], &t[2]).abs();
+            if o > best.1 {
+                best = (pl, o);
+            }
+        }
+        best.0
+    }
+
+    fn c(&self, p: &P) -> Coord<f64> {
+        Coord {
+            x: p[self.u],
+            y: p[self.v],
+        }
+    }
+
+    fn orient_raw(&self, a: &P, b: &P, c: &P) -> f64 {
+        orient2d(self.c(a), self.c(b), self.c(c))
+    }
+
+    fn orient(&self, a: &P, b: &P, c: &P) -> i8 {
+        sign(self.orient_raw(a, b, c))
+    }
+
+    /// True if `x` lies in the closed triangle `t` (coplanar with it).
+    fn in_triangle(&self, t: &[P; 3], x: &P) -> bool {
+        let s = [
+            self.orient(&t[0], &t[1], x),
+            self.orient(&t[1], &t[2], x),
+            self.orient(&t[2], &t[0], x),
+        ];
+        !(s.contains(&1) && s.contains(&-1))
+    }
+
+    /// True if the closed segments `ab` and `cd` (coplanar) share a point.
+    fn segments_meet(&self, a: &P, b: &P, c: &P, d: &P) -> bool {
+        let (d1, d2) = (self.orient(a, b, c), self.orient(a, b, d));
+        let (d3, d4) = (self.orient(c, d, a), self.orient(c, d, b));
+        if d1 * d2 < 0 && d3 * d4 < 0 {
+            return true;
+        }
+        (d1 == 0 && self.on_segment(a, b, c))
+            || (d2 == 0 && self.on_segment(a, b, d))
+            || (d3 == 0 && self.on_segment(c, d, a))
+            || (d4 == 0 && self.on_segment(c, d, b))
+    }
+
+    /// For `x` collinear with `ab` (projected): is it within the segment's extent?
+    fn on_segment(&self, a: &P, b: &P, x: &P) -> bool {
+        let within = |i: usize| a[i].min(b[i]) <= x[i] && x[i] <= a[i].max(b[i]);
+        within(self.u) && within(self.v)
+    }
+
+    /// True if the ray from `p` through `x` lies in the closed wedge at `p` spanned by the
+    /// rays through `a` and `b` (angle below π).
+    fn ray_in_wedge(&self, p: &P, a: &P, b: &P, x: &P) -> bool {
+        let (a, b) = if self.orient(p, a, b) > 0 {
+            (a, b)
+        } else {
+            (b, a)
+        };
+        self.orient(p, a, x) >= 0 && self.orient(p, x, b) >= 0
+    }
+}
+
+/// True if the closed segment `ab` meets the closed triangle `t`.
+pub fn segment_meets_triangle(a: &P, b: &P, t: &[P; 3]) -> bool {
+    let sa = orient(&t[0], &t[1], &t[2], a);
+    let sb = orient(&t[0], &t[1], &t[2], b);
+    if sa * sb > 0 {
+        return false;
+    }
+    if sa == 0 && sb == 0 {
+        let pl = Plane2::for_triangle(t);
+        return pl.in_triangle(t, a)
+            || pl.in_triangle(t, b)
+            || (0..3).any(|k| pl.segments_meet(a, b, &t[k], &t[(k + 1) % 3]));
+    }
+    // The line crosses the plane within the segment: inside iff the three edge volumes
+    // agree in sign (a zero is a crossing on that edge, which counts).
+    let s = [
+        orient(a, b, &t[0], &t[1]),
+        orient(a, b, &t[1], &t[2]),
+        orient(a, b, &t[2], &t[0]),
+    ];
+    !(s.contains(&1) && s.contains(&-1))
+}
+
+/// True if two closed triangles with no corner in common share a point.
+pub fn triangles_meet(t: &[P; 3], u: &[P; 3]) -> bool {
+    (0..3).any(|k| segment_meets_triangle(&t[k], &t[(k + 1) % 3], u))
+        || (0..3).any(|k| segment_meets_triangle(&u[k], &u[(k + 1) % 3], t))
+}
+
+/// Triangles `(p, a, b)` and `(p, c, d)` share exactly the corner `p`: true if they meet
+/// anywhere else.
+pub fn meet_beyond_corner(p: &P, a: &P, b: &P, c: &P, d: &P) -> bool {
+    let t = [*p, *a, *b];
+    let u = [*p, *c, *d];
+    if segment_meets_triangle(a, b, &u) || segment_meets_triangle(c, d, &t) {
+        return true;
+    }
+    // What is left: the segment where they meet runs from p along an edge at p lying in
+    // the other's plane (the coplanar case included).
+    let in_plane_edge_enters = |x: &P, other: &[P; 3], q: &P, r: &P| {
+        orient(&other[0], &other[1], &other[2], x) == 0
+            && Plane2::for_triangle(other).ray_in_wedge(p, q, r, x)
+    };
+    in_plane_edge_enters(a, &u, c, d)
+        || in_plane_edge_enters(b, &u, c, d)
+        || in_plane_edge_enters(c, &t, a, b)
+        || in_plane_edge_enters(d, &t, a, b)
+}
+
+/// Triangles `(p, q, a)` and `(q, p, b)` share the edge `pq`: true if they meet beyond it,
+/// which for non-degenerate triangles happens only when they are coplanar and on the same
+/// side of `pq` (folded flat onto each other).
+pub fn meet_beyond_edge(p: &P, q: &P, a: &P, b: &P) -> bool {
+    if orient(p, q, a, b) != 0 {
+        return false;
+    }
+    let pl = Plane2::for_triangle(&[*p, *q, *a]);
+    pl.orient(p, q, a) == pl.orient(p, q, b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const T: [P; 3] = [[0.0, 0.0, 0.0], [4.0, 0.0, 0.0], [0.0, 4.0, 0.0]];
+
+    #[test]
+    fn crossing_and_separate_triangles() {
+        // Pierces T's interior.
+        let u = [[1.0, 1.0, -1.0], [1.0, 1.0, 1.0], [2.0, 1.0, 1.0]];
+        assert!(triangles_meet(&T, &u));
+        // Above T by one ulp of 1: separate.
+        let z = f64::EPSILON;
+        let v = [[1.0, 1.0, z], [3.0, 1.0, z], [1.0, 2.0, 1.0]];
+        assert!(!triangles_meet(&T, &v));
+        // Touching T's hypotenuse x + y = 4 at one point (exact, no rounding).
+        let w = [[2.0, 2.0, 0.0], [3.0, 3.0, 1.0], [3.0, 3.0, -1.0]];
+        assert!(triangles_meet(&T, &w));
+        // Coplanar, one inside the other.
+        let inner = [[0.5, 0.5, 0.0], [1.0, 0.5, 0.0], [0.5, 1.0, 0.0]];
+        assert!(triangles_meet(&T, &inner));
+        // Coplanar, disjoint, across the hypotenuse.
+        let outside = [[2.5, 2.5, 0.0], [5.0, 2.5, 0.0], [2.5, 5.0, 0.0]];
+        assert!(!triangles_meet(&T, &outside));
+    }
+
+    #[test]
+    fn shared_corner_cases() {
+        let p = [0.0, 0.0, 0.0];
+        // Fan neighbours across a plane: meet only at p.
+        assert!(!meet_beyond_corner(
+            &p,
+            &[1.0, 0.0, 0.0],
+            &[0.0, 1.0, 0.0],
+            &[-1.0, 0.0, 0.5],
+            &[0.0, -1.0, 0.5],
+        ));
+        // Coplanar wedges that overlap.
+        assert!(meet_beyond_corner(
+            &p,
+            &[1.0, 0.0, 0.0],
+            &[0.0, 1.0, 0.0],
+            &[1.0, 1.0, 0.0],
+            &[-1.0, 2.0, 0.0],
+        ));
+        // Coplanar wedges side by side, sharing only p.
+        assert!(!meet_beyond_corner(
+            &p,
+            &[1.0, 0.0, 0.0],
+            &[0.0, 1.0, 0.0],
+            &[-1.0, 0.0, 0.0],
+            &[0.0, -1.0, 0.0],
+        ));
+        // The far edge of the second passes through the first.
+        assert!(meet_beyond_corner(
+            &p,
+            &[2.0, 0.0, 0.0],
+            &[0.0, 2.0, 0.0],
+            &[1.0, 0.2, -1.0],
+            &[0.2, 1.0, 1.0],
+        ));
+        // An edge at p lies in the first's plane, inside its wedge.
+        assert!(meet_beyond_corner(
+            &p,
+            &[2.0, 0.0, 0.0],
+            &[0.0, 2.0, 0.0],
+            &[0.1, 0.1, 0.0],
+            &[0.0, 0.0, 1.0],
+        ));
+    }
+
+    #[test]
+    fn shared_edge_cases() {
+        let (p, q) = ([0.0, 0.0, 0.0], [1.0, 0.0, 0.0]);
+        assert!(!meet_beyond_edge(
+            &p,
+            &q,
+            &[0.0, 1.0, 0.0],
+            &[0.0, -1.0, 0.0]
+        ));
+        assert!(!meet_beyond_edge(
+            &p,
+            &q,
+            &[0.0, 1.0, 0.0],
+            &[0.0, 0.0, 1.0]
+        ));
+        assert!(meet_beyond_edge(&p, &q, &[0.0, 1.0, 0.0], &[0.5, 2.0, 0.0]));
+    }
+}
