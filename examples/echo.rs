@@ -9,7 +9,8 @@ fn main() {
     for m in &model.messages {
         match m {
             csgkit::lang::eval::Message::Echo(t) => println!("ECHO: {t}"),
-            csgkit::lang::eval::Message::Diagnostic(d) => {
+            csgkit::lang::eval::Message::Diagnostic(d)
+            | csgkit::lang::eval::Message::OpenScadOnly(d) => {
                 println!("{}", d.openscad_line(&model.sources))
             }
             csgkit::lang::eval::Message::Raw(t) => println!("{t}"),

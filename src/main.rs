@@ -129,7 +129,7 @@ fn load(path: &Path, quiet: bool, echo_file: Option<&Path>) -> Option<Model> {
     for m in &model.messages {
         let line = match m {
             Message::Echo(text) => format!("ECHO: {text}"),
-            Message::Diagnostic(d) => d.openscad_line(&model.sources),
+            Message::Diagnostic(d) | Message::OpenScadOnly(d) => d.openscad_line(&model.sources),
             Message::Raw(text) => text.clone(),
         };
         echo_lines.push_str(&line);
@@ -138,6 +138,7 @@ fn load(path: &Path, quiet: bool, echo_file: Option<&Path>) -> Option<Model> {
             Message::Diagnostic(d) if d.is_error() => {
                 let _ = write!(stderr, "{}", d.report(&model.sources));
             }
+            Message::OpenScadOnly(_) => {}
             _ if quiet => {}
             _ => {
                 let _ = writeln!(stderr, "{line}");
@@ -176,15 +177,33 @@ fn lowered(model: &Model) -> Option<csgkit::csg::LoweredTree> {
     match lower::lower(&model.tree) {
         Ok(l) => Some(l),
         Err(e) => {
-            let d = Diagnostic::error(e.message.clone(), Some(e.span));
-            let d = match &e.help {
-                Some(h) => d.with_help(h.clone()),
-                None => d,
-            };
-            eprint!("{}", d.report(&model.sources));
+            report_error(model, &e.message, e.span, e.help.as_deref());
             None
         }
     }
+}
+
+/// The model's materials, lights and camera, printing the error report if they are wrong.
+// Used by `csgkit render` (issue 5), which is merged separately.
+#[allow(dead_code)]
+fn scene(model: &Model, tree: &csgkit::csg::LoweredTree) -> Option<csgkit::scene::Scene> {
+    match csgkit::scene::resolve(&model.tree, tree) {
+        Ok(s) => Some(s),
+        Err(e) => {
+            report_error(model, &e.message, e.span, e.help.as_deref());
+            None
+        }
+    }
+}
+
+/// Prints an error about a place in the model's source, with the line and a caret.
+fn report_error(model: &Model, message: &str, span: csgkit::span::Span, help: Option<&str>) {
+    let d = Diagnostic::error(message, Some(span));
+    let d = match help {
+        Some(h) => d.with_help(h),
+        None => d,
+    };
+    eprint!("{}", d.report(&model.sources));
 }
 
 fn volume(args: &VolumeArgs) -> ExitCode {

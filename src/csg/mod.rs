@@ -10,8 +10,10 @@
 pub mod bounds;
 pub mod lower;
 pub mod lowered;
+pub mod scene_statement;
 
 pub use lower::{LowerError, LoweredTree, lower};
+pub use scene_statement::{SceneArg, SceneKind, SceneStatement};
 
 use crate::span::Span;
 
@@ -152,6 +154,9 @@ pub struct Node {
     pub modifiers: NodeModifiers,
     /// `$name = value` arguments given on the module call that made this node.
     pub attrs: Vec<(String, AttrValue)>,
+    /// The source of each of `attrs` (same order), for errors about their values; empty
+    /// for nodes built by hand.
+    pub attr_spans: Vec<Span>,
     pub span: Span,
 }
 
@@ -162,6 +167,7 @@ impl Node {
             children: Vec::new(),
             modifiers: NodeModifiers::default(),
             attrs: Vec::new(),
+            attr_spans: Vec::new(),
             span,
         }
     }
@@ -185,13 +191,24 @@ impl Node {
     }
 }
 
-/// The evaluated model: the top-level nodes (OpenSCAD's root prints only its children).
+/// The evaluated model: the top-level nodes (OpenSCAD's root prints only its children),
+/// and the scene statements, which are not geometry.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Tree {
     pub roots: Vec<Node>,
+    /// `light(...)`, `camera(...)` and the top-level `$vp*` assignments, in order.
+    pub scene: Vec<SceneStatement>,
 }
 
 impl Tree {
+    /// A tree of these nodes and no scene statements.
+    pub fn new(roots: Vec<Node>) -> Tree {
+        Tree {
+            roots,
+            scene: Vec::new(),
+        }
+    }
+
     pub fn count(&self) -> usize {
         self.roots.iter().map(Node::count).sum()
     }

@@ -100,11 +100,11 @@ fn rot_x(deg: f64) -> Matrix4 {
 }
 
 fn low(roots: Vec<Node>) -> LoweredTree {
-    lower(&Tree { roots }).expect("lowers")
+    lower(&Tree::new(roots)).expect("lowers")
 }
 
 fn err(roots: Vec<Node>) -> LowerError {
-    lower(&Tree { roots }).expect_err("should fail")
+    lower(&Tree::new(roots)).expect_err("should fail")
 }
 
 fn root_bbox(t: &LoweredTree) -> Aabb3 {
@@ -667,7 +667,7 @@ fn deep_trees_do_not_overflow() {
             xf(translate([1.0, 0.0, 0.0]), vec![n])
         };
     }
-    let tree = Tree { roots: vec![n] };
+    let tree = Tree::new(vec![n]);
     let t = lower(&tree).unwrap();
     assert_eq!(t.nodes.len(), 1);
     assert!(near3(
@@ -686,7 +686,7 @@ fn long_union_chains_flatten_in_linear_memory() {
     for i in 1..10_000 {
         n = op(NodeKind::Union, vec![s(i as f64), n]);
     }
-    let tree = Tree { roots: vec![n] };
+    let tree = Tree::new(vec![n]);
     let t = lower(&tree).unwrap();
     assert_eq!(t.leaves.len(), 10_000);
     assert_eq!(t.nodes.len(), 10_001);

@@ -250,7 +250,7 @@ fn golden_tree() -> Tree {
         sphere(1e-5),
         cube([-0.0; 3], false),
     ];
-    Tree { roots }
+    Tree::new(roots)
 }
 
 const OPENSCAD_2021: &str = r#"cube(size = [1, 2, 3], center = false);
@@ -455,7 +455,7 @@ fn empty_model_and_attributes() {
     );
     c.attrs = vec![("$foo".into(), crate::csg::AttrValue::Number(1.0))];
     assert_eq!(
-        write_csg(&Tree { roots: vec![c] }, CsgDialect::Current),
+        write_csg(&Tree::new(vec![c]), CsgDialect::Current),
         "multmatrix([[1, 0, 0, 1], [0, 1, 0, 2], [0, 0, 1, 3], [0, 0, 0, 1]]) {\n\tcube(size = [1, 1, 1], center = false);\n}\n\n"
     );
     assert_eq!(
@@ -470,7 +470,7 @@ fn deep_trees_do_not_overflow() {
     for _ in 0..2_000 {
         node = with(NodeKind::Group, vec![node]);
     }
-    let tree = Tree { roots: vec![node] };
+    let tree = Tree::new(vec![node]);
     let text = write_csg(&tree, CsgDialect::Current);
     assert_eq!(text.lines().count(), 2 * 2_000 + 1 + 1);
     // Dropping a deep tree recurses; leak it instead.

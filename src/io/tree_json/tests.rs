@@ -15,7 +15,7 @@ fn xf(m: Matrix4, children: Vec<Node>) -> Node {
 }
 
 fn json_of(roots: Vec<Node>) -> Value {
-    let tree = lower(&Tree { roots }).expect("lowers");
+    let tree = lower(&Tree::new(roots)).expect("lowers");
     let text = write_json(&tree);
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}\n{text}"))
 }
@@ -254,7 +254,7 @@ fn files_and_nesting() {
         };
         node = Node::new(kind, sp(3)).with_children(vec![node, other]);
     }
-    let tree = lower(&Tree { roots: vec![node] }).unwrap();
+    let tree = lower(&Tree::new(vec![node])).unwrap();
     let text = write_json_with_files(&tree, &["a \"b\".scad".to_string()]);
     let j: Value = serde_json::from_str(&text).unwrap();
     assert_eq!(j["files"][0], "a \"b\".scad");

@@ -40,6 +40,15 @@ pub(crate) fn is_geometry_module(name: &str) -> bool {
     GEOMETRY_MODULES.contains(&name)
 }
 
+/// The builtin's name as a static string (`""` for a name that is not one).
+pub(crate) fn static_name(name: &str) -> &'static str {
+    GEOMETRY_MODULES
+        .iter()
+        .find(|n| **n == name)
+        .copied()
+        .unwrap_or("")
+}
+
 /// The parameters each builtin declares (OpenSCAD 2021.01); other named arguments warn.
 fn parameters(name: &str) -> &'static [&'static str] {
     match name {

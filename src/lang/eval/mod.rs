@@ -14,13 +14,14 @@ mod expr;
 mod frame;
 mod geometry;
 mod module;
+mod scene;
 
 pub use frame::{Env, Frame};
 
 use super::ast::Program;
 use super::diag::Diagnostic;
 use super::value::Value;
-use crate::csg::{Node, Tree};
+use crate::csg::{Node, SceneStatement, Tree};
 use crate::span::Span;
 use std::rc::Rc;
 
@@ -32,6 +33,11 @@ pub enum Message {
     Diagnostic(Diagnostic),
     /// A continuation line printed as it is (OpenSCAD prints some messages over two lines).
     Raw(String),
+    /// A warning OpenSCAD prints that does not apply to csgkit: its unknown-module warning
+    /// for the scene statements `light` and `camera`, which csgkit understands, and its
+    /// "Viewall and autocenter disabled" note when `$vp*` are set. Written to the echo file
+    /// (so it matches OpenSCAD's), not shown as a warning.
+    OpenScadOnly(Diagnostic),
 }
 
 /// Limits and run-mode settings.
@@ -111,6 +117,10 @@ pub(crate) struct Evaluator<'o> {
     root: Option<Node>,
     root_marks: usize,
     failed: bool,
+    /// `light(...)`, `camera(...)` and `$vp*` statements met so far.
+    scene: Vec<SceneStatement>,
+    /// The geometry modules whose children are being instantiated, outermost first.
+    geometry_parents: Vec<&'static str>,
 }
 
 /// Evaluates a parsed program to its tree.
@@ -125,6 +135,7 @@ pub fn evaluate(program: &Program, options: &EvalOptions) -> Evaluation {
             Some(root) => vec![root],
             None => roots,
         },
+        scene: std::mem::take(&mut ev.scene),
     };
     Evaluation {
         tree,
@@ -147,6 +158,8 @@ impl<'o> Evaluator<'o> {
             root: None,
             root_marks: 0,
             failed: false,
+            scene: Vec::new(),
+            geometry_parents: Vec::new(),
         }
     }
 
@@ -182,8 +195,11 @@ impl<'o> Evaluator<'o> {
             uses: program.uses.clone(),
             ..Frame::with_scope(&builtins, &program.scope)
         });
-        match self.instantiate_scope_in(&program.scope, file) {
-            Ok(nodes) => nodes,
+        match self.instantiate_scope_in(&program.scope, file.clone()) {
+            Ok(nodes) => {
+                self.viewport(&program.scope, &file);
+                nodes
+            }
             Err(Abort) => {
                 self.failed = true;
                 Vec::new()

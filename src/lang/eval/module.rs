@@ -176,6 +176,10 @@ impl Evaluator<'_> {
                 .call_user_module(&def, &def_env, args, children, env, span)
                 .map(Some);
         }
+        if let Some(kind) = super::scene::scene_kind(name) {
+            self.scene_statement(kind, name, name_span, args, env, span)?;
+            return Ok(None);
+        }
         if UNSUPPORTED_MODULES.contains(&&**name) {
             self.error(
                 Diagnostic::error(
@@ -255,7 +259,7 @@ impl Evaluator<'_> {
         span: Span,
     ) -> EvalResult<Node> {
         let argv = self.eval_args(args, caller)?;
-        let attrs = attributes(&argv);
+        let (attrs, attr_spans) = attributes(&argv);
         let frame = Frame {
             module: Some(ModuleCall {
                 name: def.name.clone(),
@@ -290,6 +294,7 @@ impl Evaluator<'_> {
         self.module_depth -= 1;
         let mut node = self.node(NodeKind::Group, nodes?, span)?;
         node.attrs = attrs;
+        node.attr_spans = attr_spans;
         Ok(node)
     }
 
@@ -463,33 +468,38 @@ impl Evaluator<'_> {
                 frame.set(n, a.value.clone());
             }
         }
-        let attrs = attributes(&argv);
+        let (attrs, attr_spans) = attributes(&argv);
         self.with_frame(&frame, |ev| {
             let kind = ev.geometry_kind(name, &argv, span)?;
             let nodes = if super::geometry::takes_children(&kind) {
-                ev.instantiate_child_scope(children, &frame)?
+                ev.geometry_parents.push(super::geometry::static_name(name));
+                let nodes = ev.instantiate_child_scope(children, &frame);
+                ev.geometry_parents.pop();
+                nodes?
             } else {
                 Vec::new()
             };
             let mut node = ev.node(kind, nodes, span)?;
             node.attrs = attrs;
+            node.attr_spans = attr_spans;
             Ok(node)
         })
     }
 }
 
-/// `$name = value` arguments other than the tessellation settings: attributes of the node.
-fn attributes(args: &[ArgValue]) -> Vec<(String, AttrValue)> {
+/// `$name = value` arguments other than the tessellation settings: attributes of the node,
+/// and where each was written.
+fn attributes(args: &[ArgValue]) -> (Vec<(String, AttrValue)>, Vec<Span>) {
     args.iter()
         .filter_map(|a| {
             let n = a.name.as_ref()?;
             (n.starts_with('$') && !matches!(&**n, "$fn" | "$fa" | "$fs"))
-                .then(|| (n.to_string(), attr_value(&a.value)))
+                .then(|| ((n.to_string(), attr_value(&a.value)), a.span))
         })
-        .collect()
+        .unzip()
 }
 
-fn attr_value(v: &Value) -> AttrValue {
+pub(crate) fn attr_value(v: &Value) -> AttrValue {
     match v {
         Value::Bool(b) => AttrValue::Bool(*b),
         Value::Number(x) => AttrValue::Number(*x),
