@@ -43,6 +43,9 @@ enum Command {
     /// mesh), doubling the grid until two resolutions agree to the tolerance; their
     /// difference is printed as the error estimate.
     Volume(VolumeArgs),
+    /// Check a mesh file (.stl, .glb, .gltf) for printability: closed, manifold, outward,
+    /// no degenerate or self-intersecting triangles; exit status 0 only if printable.
+    Check(cli::check::CheckArgs),
 }
 
 #[derive(clap::Args, Debug)]
@@ -112,6 +115,7 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Tree(args) => tree(&args),
         Command::Volume(args) => volume(&args),
+        Command::Check(args) => cli::check::run(&args),
     }
 }
 
