@@ -562,11 +562,18 @@ fn centroid(c: &[[f64; 3]; 3]) -> [f64; 3] {
 
 /// Decides one candidate pair by the vertices it shares.
 fn pair_intersects(t: &[u32; 3], tc: &[[f64; 3]; 3], u: &[u32; 3], uc: &[[f64; 3]; 3]) -> bool {
-    let shared: Vec<(usize, usize)> = (0..3)
-        .flat_map(|a| (0..3).map(move |b| (a, b)))
-        .filter(|&(a, b)| t[a] == u[b])
-        .collect();
-    match shared.len() {
+    // Corners in common, as (corner in t, corner in u); at most three.
+    let mut shared = [(0usize, 0usize); 3];
+    let mut n = 0;
+    for (a, tv) in t.iter().enumerate() {
+        for (b, uv) in u.iter().enumerate() {
+            if tv == uv && n < 3 {
+                shared[n] = (a, b);
+                n += 1;
+            }
+        }
+    }
+    match n {
         0 => intersect::triangles_meet(tc, uc),
         1 => {
             let (a, b) = shared[0];

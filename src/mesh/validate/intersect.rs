@@ -146,8 +146,18 @@ pub fn segment_meets_triangle(a: &P, b: &P, t: &[P; 3]) -> bool {
     !(s.contains(&1) && s.contains(&-1))
 }
 
+/// True if all corners of `u` lie strictly on one side of the plane of `t`.
+fn strictly_one_side(t: &[P; 3], u: &[P; 3]) -> bool {
+    let s = u.map(|p| orient(&t[0], &t[1], &t[2], &p));
+    (s[0] == s[1] && s[1] == s[2]) && s[0] != 0
+}
+
 /// True if two closed triangles with no corner in common share a point.
 pub fn triangles_meet(t: &[P; 3], u: &[P; 3]) -> bool {
+    // Most candidate pairs (boxes meet, triangles do not) end here, after 3 or 6 signs.
+    if strictly_one_side(t, u) || strictly_one_side(u, t) {
+        return false;
+    }
     (0..3).any(|k| segment_meets_triangle(&t[k], &t[(k + 1) % 3], u))
         || (0..3).any(|k| segment_meets_triangle(&u[k], &u[(k + 1) % 3], t))
 }

@@ -275,3 +275,64 @@ fn an_empty_mesh_is_not_printable() {
     assert!(!r.is_printable());
     assert_eq!((r.shells, r.genus, r.bbox), (0, None, None));
 }
+
+#[test]
+fn the_report_is_the_same_for_any_thread_count() {
+    // Many intersecting pairs (a grid of interpenetrating tetrahedra), over several chunks.
+    let mut m = IndexedMesh::default();
+    for k in 0..3000 {
+        let o = [(k % 60) as f64 * 3.0, (k / 60) as f64 * 3.0, 0.0];
+        let at = |x: f64, y: f64, z: f64| [o[0] + x, o[1] + y, o[2] + z];
+        append(
+            &mut m,
+            &tetra(
+                [at(-1.0, -1.0, 0.0), at(1.0, -1.0, 0.0), at(0.0, 1.0, 0.0)],
+                at(0.0, 0.0, 1.0),
+            ),
+        );
+        append(
+            &mut m,
+            &tetra(
+                [
+                    at(-0.5, -0.5, -2.0),
+                    at(0.5, -0.5, -2.0),
+                    at(0.0, 0.5, -2.0),
+                ],
+                at(0.1, 0.1, 0.3),
+            ),
+        );
+    }
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| validate(&m))
+    };
+    let one = run(1);
+    assert_eq!(one.self_intersections.len(), 3 * 3000);
+    assert_eq!(one, run(2));
+    assert_eq!(one, run(5));
+}
+
+#[test]
+fn tetrahedra_side_by_side_sharing_a_corner_only_pinch_it() {
+    let base = |x: f64| [[x - 1.0, -1.0, 0.0], [x + 1.0, -1.0, 0.0], [x, 1.0, 0.0]];
+    let mut m = tetra(base(0.0), [0.0, 0.0, 1.0]);
+    append(&mut m, &tetra(base(2.0), [2.0, 0.0, 1.0]));
+    let r = validate(&m);
+    // Their bases and front faces are coplanar and meet only at (1, -1, 0).
+    assert_eq!(r.self_intersections, vec![]);
+    assert_eq!(r.non_manifold_vertices.len(), 1);
+    assert_eq!(r.non_manifold_vertices[0].at, [1.0, -1.0, 0.0]);
+    // A third one row up: the corner (0, 1, 0) of the first lies inside its base edge
+    // from (-1, 1, 0) to (1, 1, 0) (a T-junction, no shared vertex): the first's three
+    // triangles at that corner touch the third's two at that edge, 6 pairs.
+    let mut t = m.clone();
+    append(
+        &mut t,
+        &tetra(base(0.0).map(|p| [p[0], p[1] + 2.0, p[2]]), [0.0, 2.0, 1.0]),
+    );
+    let r = validate(&t);
+    assert_eq!(r.self_intersections.len(), 6, "{r}");
+}
