@@ -1,11 +1,9 @@
 //! The scene description: materials, lights and cameras written in the model language,
 //! resolved by `csgkit::scene::resolve` — every form with its exact values, the errors with
-//! their `line:column`, inheritance, OpenSCAD's `$vp*` viewport, and (with OpenSCAD, which CI
-//! installs) the check that every model in `models/` exports the same geometry with and
-//! without its scene statements.
+//! their `line:column`, inheritance and OpenSCAD's `$vp*` viewport. The bundled models are
+//! checked in `tests/scene_models.rs`.
 
 mod common;
-mod scene_common;
 
 use csgkit::csg::lower;
 use csgkit::lang::eval::Message;
@@ -458,8 +456,8 @@ fn other_mistakes_are_errors_with_their_place() {
         ),
         (
             "light(\"point\", [0, 0, 1]);",
-            "light() needs `type`",
-            "1:1",
+            "light() takes named arguments only",
+            "1:7",
         ),
         (
             "light(type = \"point\", position = [0, 0, 1], radiance = 3);",
@@ -490,6 +488,11 @@ fn other_mistakes_are_errors_with_their_place() {
             "translate([0, 0, 5]) light(type = \"point\", position = [0, 0, 0], power = 1);",
             "light() is inside translate(): lights and cameras take world coordinates, so the translate() would not apply to it",
             "1:22",
+        ),
+        (
+            "camera([0, 0, 5], [0, 0, 0]);",
+            "camera() takes named arguments only",
+            "1:8",
         ),
         (
             "camera(eye = [0, 0, 5], center = [0, 0, 0]);",
@@ -682,78 +685,4 @@ fn viewport_warnings_follow_openscad() {
             "only: WARNING: Viewall and autocenter disabled in favor of $vp*",
         ]
     );
-}
-
-// ---------------------------------------------------------------------------------------
-// The bundled models: geometry unchanged by the scene statements
-
-#[test]
-fn scene_statements_leave_openscads_geometry_unchanged_for_every_model() {
-    scene_common::check_models_with_openscad();
-}
-
-#[test]
-fn csgkit_tree_ignores_scene_statements_as_openscad_does() {
-    scene_common::check_models_with_csgkit();
-}
-
-#[test]
-fn the_stripper_removes_exactly_the_scene_description() {
-    let src = "$vpr = [55, 0, 25]; // view\nlight(type = \"point\", position = [0, 0, f(1, 2)], power = 3);\n\
-               translate([0, 0, 1], $material = \"glass\", $ior = 1.5) sphere(1, $fn = 8);\n\
-               color(\"red\") cube(1, $material = \"metal\");\nsphere($ior = 2, $material = \"glass\", r = 1);\ncamera(eye = [1, 1, 1],\n  center = [0, 0, 0]);\n\
-               s = \"light(\";\n";
-    assert_eq!(
-        scene_common::strip_scene(src),
-        "// view\n\ntranslate([0, 0, 1]) sphere(1, $fn = 8);\ncolor(\"red\") cube(1);\nsphere(r = 1);\n\ns = \"light(\";\n"
-    );
-}
-
-#[test]
-fn every_bundled_model_resolves_and_its_area_lights_face_it() {
-    let mut with_lights = 0;
-    for p in common::scad_files(&common::root().join("models")) {
-        let model = csgkit::lang::load_file(&p, &LoadOptions::default()).unwrap();
-        assert!(!model.failed, "{}", p.display());
-        let lowered = lower(&model.tree).unwrap();
-        let s = resolve(&model.tree, &lowered).unwrap_or_else(|e| panic!("{}: {e:?}", p.display()));
-        assert_eq!(s.materials.len(), lowered.leaves.len());
-        let center = lowered.bbox().unwrap().center();
-        for l in &s.lights {
-            let (at, facing) = match l.shape {
-                LightShape::Rectangle {
-                    corner,
-                    edge_u,
-                    edge_v,
-                    two_sided: false,
-                } => (corner + 0.5 * (edge_u + edge_v), edge_u.cross(edge_v)),
-                LightShape::Disk {
-                    center,
-                    normal,
-                    two_sided: false,
-                    ..
-                } => (center, normal),
-                _ => continue,
-            };
-            assert!(
-                facing.dot(center - at) > 0.0,
-                "{}: an area light at {at} emits away from the model (centre {center})",
-                p.display()
-            );
-        }
-        if let Some(c) = &s.camera {
-            let angle = (c.center - c.eye)
-                .angle_between(center - c.eye)
-                .to_degrees();
-            assert!(
-                angle < c.fov / 2.0,
-                "{}: the model's centre is {angle}° off the camera's axis, outside its view",
-                p.display()
-            );
-        }
-        if !s.lights.is_empty() {
-            with_lights += 1;
-        }
-    }
-    assert!(with_lights >= 4, "the four scene models have lights");
 }

@@ -185,3 +185,20 @@ pub(crate) fn vec3(v: &AttrValue) -> Option<DVec3> {
         _ => None,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lists_and_values_read_as_the_model_writes_them() {
+        assert_eq!(one_of(&["a"]), "`a`");
+        assert_eq!(one_of(&["a", "b", "c"]), "`a`, `b` or `c`");
+        assert_eq!(quoted_list(&["x", "y"]), "\"x\" or \"y\"");
+        let v = AttrValue::List(vec![AttrValue::Number(0.5), AttrValue::Str("q".into())]);
+        assert_eq!(show(&v), "[0.5, \"q\"]");
+        assert_eq!(vec3(&v), None);
+        let inf = AttrValue::List(vec![AttrValue::Number(f64::INFINITY); 3]);
+        assert_eq!(vec3(&inf), None, "only finite numbers");
+    }
+}

@@ -150,3 +150,19 @@ fn vec23(a: &SceneArg) -> Option<DVec3> {
     }
     Some(DVec3::new(n(0)?, n(1)?, n(2)?))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn openscad_standard_views_are_exact() {
+        // View → Top, Front, Right in OpenSCAD set $vpr to [0,0,0], [90,0,0], [90,0,90].
+        let c = camera_from_viewport(DVec3::ZERO, DVec3::ZERO, 7.0, 22.5);
+        assert_eq!((c.eye, c.up), (DVec3::new(0.0, 0.0, 7.0), DVec3::Y));
+        let c = camera_from_viewport(DVec3::ZERO, DVec3::new(90.0, 0.0, 0.0), 7.0, 22.5);
+        assert_eq!((c.eye, c.up), (DVec3::new(0.0, -7.0, 0.0), DVec3::Z));
+        let c = camera_from_viewport(DVec3::X, DVec3::new(90.0, 0.0, 90.0), 7.0, 22.5);
+        assert_eq!((c.eye, c.up), (DVec3::new(8.0, 0.0, 0.0), DVec3::Z));
+    }
+}

@@ -61,6 +61,14 @@ pub fn light_type_names() -> Vec<&'static str> {
 
 pub(crate) fn light(statement: &SceneStatement) -> Result<Light, SceneError> {
     let types = light_type_names();
+    if let Some(a) = statement.args.iter().find(|a| a.name.is_none()) {
+        return Err(
+            SceneError::new("light() takes named arguments only", a.span).help(format!(
+                "write `type = ` with one of {}, then the type's arguments by name",
+                quoted_list(&types)
+            )),
+        );
+    }
     let type_arg = statement
         .args
         .iter()
