@@ -1,38 +1,43 @@
-// The CSG showcase for POV-Ray 3.7: the scene of fixtures/showcase/scene.md, in POV-Ray's own CSG.
-// OpenSCAD's [x, y, z] (right-handed, z up) is POV-Ray's <x, z, y> (left-handed, y up): the same image.
-// Rendered by bench/showcase_povray.sh (+WT2, no anti-aliasing: one camera ray per pixel).
+// models/showcase.scad for POV-Ray 3.7, in POV-Ray's own CSG; what matches and what only
+// approximately is in fixtures/showcase/scene.md. Rendered by bench/showcase_povray.sh (+WT2, no
+// anti-aliasing: one camera ray per pixel).
+// OpenSCAD's [x, y, z] (right-handed, z up) is POV-Ray's <x, z, y> (left-handed, y up): swapping y
+// and z is the change of handedness, so the image is the same.
 #version 3.7;
 
 global_settings {
   assumed_gamma 1.0
-  max_trace_level 5
+  max_trace_level 5          // csgkit: --max-depth 5
   ambient_light rgb 0
 }
 
 #default { finish { ambient 0 emission 0 diffuse 1 specular 0 phong 0 } }
 
-// Camera: eye [0,-38,22], center [0,0,3], up [0,0,1], vertical fov 40 degrees.
-#declare VerticalFov = 40;
+// Camera: csgkit's reading of $vpt = [0, 5, 12], $vpr = [62, 0, 28], $vpd = 300, $vpf = 22.5
+// (src/scene/camera.rs): eye = $vpt + Rz(28)·Ry(0)·Rx(62 − 90)·[0, −300, 0], up = the same
+// rotation of [0, 0, 1], vertical field of view 22.5°.
+#declare VerticalFov = 22.5;
 #declare Aspect = image_width / image_height;
 camera {
   perspective
-  location <0, 22, -38>
-  look_at <0, 3, 0>
-  sky <0, 1, 0>
+  location <124.35563588325626, 152.84146883576724, -228.87893552061206>
+  look_at <0, 12, 5>
+  sky <-0.2204035482646266, 0.882947592858927, 0.41451878627752087>
   right x * Aspect
   up y
   angle 2 * degrees(atan(tan(radians(VerticalFov / 2)) * Aspect))
 }
 
-// Rectangle light: corner [-14,-16,28], u [0,12,0], v [12,0,0] (centre [-8,-10,28]), radiance 12,
-// sampled 9 x 9 stratified. Colour L*A/(2*pi) with fade_power 2, fade_distance 1 gives
-// albedo*L*A*cos/(pi*r^2) for r >> 1 (see scene.md: POV-Ray's elements are isotropic points).
-#declare Radiance = 12;
-#declare LightArea = 12 * 12;
+// light(type = "rectangle", corner = [-60, -50, 110], u = [0, 40, 0], v = [40, 0, 0], radiance = 15):
+// centre [-40, -30, 110], emitting down, sampled 9 x 9 jittered (csgkit --light-samples 9).
+// An array of isotropic points in POV-Ray: colour L·A/(2π) with fade_power 2, fade_distance 1 gives
+// albedo·L·A·cos θ/(π r²) for r >> 1, as a small Lambertian source does (scene.md).
+#declare Radiance = 15;
+#declare LightArea = 40 * 40;
 light_source {
-  <-8, 28, -10>
+  <-40, 110, -30>
   color rgb (Radiance * LightArea / (2 * pi))
-  area_light <0, 0, 12>, <12, 0, 0>, 9, 9
+  area_light <0, 0, 40>, <40, 0, 0>, 9, 9
   jitter
   area_illumination on
   fade_distance 1
@@ -41,48 +46,86 @@ light_source {
 
 background { rgb 0 }
 
-#declare Grey = texture { pigment { rgb <0.8, 0.8, 0.8> } }
+// Blinn highlights standing in for csgkit's GGX (alpha = roughness²): exponent n = 2/alpha² − 2,
+// POV-Ray roughness = 1/n, specular = F0·(n + 8)/8 (the peak of a normalised Blinn lobe).
+#macro Highlight(Roughness, F0)
+  #local Alpha = Roughness * Roughness;
+  #local N = 2 / (Alpha * Alpha) - 2;
+  specular F0 * (N + 8) / 8
+  roughness 1 / N
+#end
 
-// floor: translate([-30,-30,-1]) cube([60,60,1])
-box { <-30, -1, -30>, <30, 0, 30> texture { Grey } }
-// back wall: translate([-30,12,0]) cube([60,1,25])
-box { <-30, 0, 12>, <30, 25, 13> texture { Grey } }
-
-// dice: (cube(8, center) ∩ sphere(5.2)) minus three r=2.5 cylinders along the axes, at [-9,0,4]
+// The boolean figure in metal, $tint [0.91, 0.92, 0.92], $roughness 0.25: a rough conductor lit only
+// directly in csgkit's whitted mode (no reflection ray), so a tinted highlight here.
 difference {
   intersection {
-    box { <-4, -4, -4>, <4, 4, 4> }
-    sphere { <0, 0, 0>, 5.2 }
+    box { <-15, -15, -15>, <15, 15, 15> }
+    sphere { <0, 0, 0>, 20 }
   }
-  cylinder { <0, -5, 0>, <0, 5, 0>, 2.5 }
-  cylinder { <0, 0, -5>, <0, 0, 5>, 2.5 }
-  cylinder { <-5, 0, 0>, <5, 0, 0>, 2.5 }
-  translate <-9, 4, 0>
-  pigment { rgb <0.8, 0.15, 0.1> }
+  cylinder { <0, -20, 0>, <0, 20, 0>, 8 }
+  cylinder { <0, 0, -20>, <0, 0, 20>, 8 }
+  cylinder { <-20, 0, 0>, <20, 0, 0>, 8 }
+  translate <0, 15, 0>
+  pigment { rgb <0.91, 0.92, 0.92> }
+  finish { diffuse 0 Highlight(0.25, 0.915) metallic }
 }
 
-// post: cylinder(h=7, r=2) ∪ sphere(3) at z=9 ∪ a 6x6x1 base, at [1,3,0]
-union {
-  cylinder { <0, 0, 0>, <0, 7, 0>, 2 }
-  sphere { <0, 9, 0>, 3 }
-  box { <-3, 0, -3>, <3, 1, 3> }
-  translate <1, 0, 3>
-  pigment { rgb <0.2, 0.6, 0.25> }
+// A glossy red torus: rotate_extrude of circle(6) at x = 12, at [-42, 10, 6]; $roughness 0.2.
+// The coat (index 1.5, F0 = 0.04) lets (1 − F)² ≈ 0.92 reach the diffuse base.
+torus {
+  12, 6
+  translate <-42, 6, 10>
+  pigment { rgb <0.7, 0.08, 0.06> }
+  finish { diffuse 0.92 Highlight(0.2, 0.04) }
 }
 
-// mirror ball: sphere(3.5) minus a r=1.2 hole along x, at [9,-2,3.5]
-difference {
-  sphere { <0, 0, 0>, 3.5 }
-  cylinder { <-4, 0, 0>, <4, 0, 0>, 1.2 }
-  translate <9, 3.5, -2>
+// A twisted square column: linear_extrude(height = 36, twist = 90) square(14, center = true) at
+// [40, 18, 0]. At height h the profile is turned by −90°·h/36 (OpenSCAD's clockwise twist), so a
+// point is inside when its turn back by +90°·h/36 lies in the square. An isosurface of that
+// (POV-Ray has no twisted extrusion), closed by its container at h = 0 and 36.
+#declare TwistRate = pi / 2 / 36;
+#declare TwistedSquare = function(x, y, z) {
+  max(abs(x * cos(y * TwistRate) - z * sin(y * TwistRate)),
+      abs(x * sin(y * TwistRate) + z * cos(y * TwistRate))) - 7
+}
+isosurface {
+  function { TwistedSquare(x, y, z) }
+  contained_by { box { <-10, 0, -10>, <10, 36, 10> } }
+  threshold 0
+  accuracy 0.001
+  max_gradient 1.1
+  translate <40, 0, 18>
+  pigment { rgb <0.2, 0.5, 0.25> }
+}
+
+// A glass ball, $ior 1.5, no absorption: exact Fresnel split, energy conserved.
+sphere {
+  <-18, 9, -30>, 9
+  material {
+    texture {
+      pigment { rgbt 1 }
+      finish { diffuse 0 reflection { 0, 1 fresnel on } conserve_energy }
+    }
+    interior { ior 1.5 }
+  }
+}
+
+// A mirror ball, default tint [0.9, 0.9, 0.9].
+sphere {
+  <20, 8, -28>, 8
   pigment { rgb 0 }
   finish { diffuse 0 reflection { rgb <0.9, 0.9, 0.9> } }
 }
 
-// ring: cylinder(h=1.5, r=3) minus cylinder(r=2), at [-1,-7,0]
-difference {
-  cylinder { <0, 0, 0>, <0, 1.5, 0>, 3 }
-  cylinder { <0, -1, 0>, <0, 2.5, 0>, 2 }
-  translate <-1, 0, -7>
-  pigment { rgb <0.85, 0.7, 0.2> }
+// A glossy cone at the back: cylinder(r1 = 12, r2 = 0, h = 28) at [0, 45, 0], $roughness 0.4.
+cone {
+  <0, 0, 45>, 12, <0, 28, 45>, 0
+  pigment { rgb <0.15, 0.2, 0.6> }
+  finish { diffuse 0.92 Highlight(0.4, 0.04) }
+}
+
+// The floor: translate([-150, -150, -2]) cube([300, 300, 2]).
+box {
+  <-150, -2, -150>, <150, 0, 150>
+  pigment { rgb <0.8, 0.8, 0.78> }
 }
