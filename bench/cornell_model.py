@@ -234,7 +234,9 @@ def check(model, csgkit, scene):
                 problems.append(f"{statement}: {name} = {got[name]}, expected {value}")
     if "radiance" in (got := literal_numbers(source, "light") or {}):
         colour = got.get("color", [1.0, 1.0, 1.0])
-        emitted = [got["radiance"] * c for c in colour]
+        radiance = got["radiance"]
+        radiance = radiance if isinstance(radiance, list) else [radiance] * 3
+        emitted = [r * c for r, c in zip(radiance, colour)]
         if not close(emitted, light["radiance"], 1e-5):
             problems.append(f"light: radiance*color = {emitted}, expected {light['radiance']}")
     else:
