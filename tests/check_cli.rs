@@ -54,6 +54,16 @@ fn a_cube_with_one_triangle_removed_has_exactly_three_open_edges() {
     .map(|k| count(&r, k))
     .sum();
     assert_eq!(others, 0);
+    // The human report says the same.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_csgkit"))
+        .arg("check")
+        .arg(dir.join("hole.stl"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("NOT printable"), "{text}");
+    assert!(text.contains("open edges (in one triangle): 3\n"), "{text}");
     // Each open edge is reported at its midpoint, on the cube's surface.
     for e in r["open_edges"]["items"].as_array().unwrap() {
         let at: Vec<f64> = e["at"]

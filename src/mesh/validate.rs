@@ -637,28 +637,29 @@ fn inverted_shells(topo: &Topology, corners: &[[[f64; 3]; 3]]) -> Vec<ShellIssue
             }
         })
         .collect();
-    let mut issues = Vec::new();
-    for s in &closed {
-        let Some(p) = s.probe else { continue };
-        let depth = closed
-            .iter()
-            .filter(|o| o.shell != s.shell && o.lo.cmple(p).all() && p.cmple(o.hi).all())
-            .filter(|o| {
-                let w = winding_number(p, &topo.shells[o.shell].triangles, corners);
-                w.abs() > 0.5
-            })
-            .count();
-        let want_positive = depth % 2 == 0;
-        if (s.volume > 0.0) != want_positive || s.volume == 0.0 {
-            issues.push(ShellIssue {
+    // Shells in parallel (a winding number costs one solid angle per triangle of the
+    // enclosing shell); collected in shell order.
+    closed
+        .par_iter()
+        .filter_map(|s| {
+            let p = s.probe?;
+            let depth = closed
+                .iter()
+                .filter(|o| o.shell != s.shell && o.lo.cmple(p).all() && p.cmple(o.hi).all())
+                .filter(|o| {
+                    let w = winding_number(p, &topo.shells[o.shell].triangles, corners);
+                    w.abs() > 0.5
+                })
+                .count();
+            let want_positive = depth % 2 == 0;
+            ((s.volume > 0.0) != want_positive || s.volume == 0.0).then(|| ShellIssue {
                 shell: s.shell,
                 volume: s.volume,
                 depth,
                 at: p.to_array(),
-            });
-        }
-    }
-    issues
+            })
+        })
+        .collect()
 }
 
 /// Generalized winding number of `p` with respect to the listed triangles.
