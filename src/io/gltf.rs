@@ -7,7 +7,10 @@
 //! one triangle primitive whose index accessor covers that part's triangles, its colour
 //! (OpenSCAD's `color()`, RGBA) as the base colour of a PBR material (metallic 0,
 //! roughness 1, blended when alpha < 1); one node per mesh in the default scene.
-//! Positions are rounded to `f32` (an error if one does not fit).
+//! Positions are rounded to `f32` (an error if one does not fit). Colours are written as
+//! given: glTF's base colour is linear, OpenSCAD's `color()` values are meant as sRGB, and
+//! csgkit treats them as linear everywhere (the scene's decision), so they round-trip
+//! exactly; a viewer shows them somewhat darker than OpenSCAD does.
 //!
 //! Reading accepts what other tools write: node hierarchies (transforms composed in `f64`,
 //! winding flipped under a mirroring transform), triangle strips and fans, non-indexed
