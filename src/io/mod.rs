@@ -3,9 +3,11 @@
 //! * [`csg_text`]: OpenSCAD's `.csg` export of the evaluated tree (current and 2021.01).
 //! * [`tree_json`]: the lowered tree as `csgkit-tree` JSON (`docs/tree-json.md`).
 //! * [`atomic`]: writing output files atomically.
+//! * [`image`]: PNG (sRGB) and OpenEXR (linear float) images of a film.
 
 pub mod atomic;
 pub mod csg_text;
+pub mod image;
 pub mod tree_json;
 
 pub use csg_text::{CsgDialect, write_csg};

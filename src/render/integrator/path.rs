@@ -1,0 +1,157 @@
+//! Unbiased path tracing: at every opaque vertex, one light chosen uniformly is sampled
+//! (next-event estimation) and one direction is drawn from the BSDF; both strategies for
+//! reaching an area light are weighted by Veach's power heuristic (Veach & Guibas,
+//! "Optimally Combining Sampling Techniques for Monte Carlo Rendering", 1995). Glass picks
+//! reflection with the exact Fresnel probability, else refraction (weight 1 either way),
+//! and Beer absorption scales the throughput along segments inside. Russian roulette from
+//! the fourth vertex on survives with probability min(0.95, max throughput channel).
+//!
+//! Emissive solids are lights only when a path hits them (no next-event estimation on
+//! them; their MIS weight is 1). Shadow rays stop at glass, so light through glass arrives
+//! only by BSDF sampling (after a delta event, weight 1): still unbiased, just noisier.
+//! Knows nothing of the film.
+
+// `!(x > y)` is deliberate: it is true for NaN, which must be rejected.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use glam::DVec3;
+
+use crate::scene::Material;
+use crate::trace::Ray;
+
+use super::super::bsdf::Bsdf;
+use super::super::optics::{Frame, fresnel_dielectric, reflect, refract};
+use super::super::sampler::Sampler;
+use super::super::world::{Event, Medium, Resolved, World};
+use super::{Integrator, RayStats, power_heuristic};
+
+/// The path tracer.
+#[derive(Debug, Clone, Copy)]
+pub struct PathTracer {
+    /// Path vertices after the camera, at most.
+    pub max_depth: u32,
+}
+
+/// Russian roulette starts at this vertex.
+const ROULETTE_DEPTH: u32 = 3;
+
+impl Integrator for PathTracer {
+    fn name(&self) -> &'static str {
+        "path"
+    }
+
+    fn radiance(&self, world: &World, ray: Ray, s: &mut Sampler, stats: &mut RayStats) -> DVec3 {
+        let n_lights = world.emitters.len();
+        let select = if n_lights > 0 {
+            1.0 / n_lights as f64
+        } else {
+            0.0
+        };
+        let mut l = DVec3::ZERO;
+        let mut beta = DVec3::ONE;
+        let mut medium = Medium::default();
+        let mut r = world.camera_ray(ray);
+        // The last scattering: its BSDF density (None after a delta event or at the camera)
+        // and its point.
+        let mut prev: Option<(f64, DVec3)> = None;
+        for depth in 0..=self.max_depth {
+            stats.rays += 1;
+            let event = world.intersect(&r, &medium);
+            match &event {
+                Event::Miss => break,
+                Event::Light { light, hit } => {
+                    let w = match prev {
+                        None => 1.0,
+                        Some((bsdf_pdf, p)) => {
+                            let lp = world.emitters[*light].pdf(p, r.ray.dir, hit.t) * select;
+                            power_heuristic(bsdf_pdf, lp)
+                        }
+                    };
+                    l += beta * world.transmittance(&medium, hit.t) * hit.radiance * w;
+                    break;
+                }
+                Event::Surface { hit, .. } => beta *= world.transmittance(&medium, hit.t),
+            }
+            let wo = -r.ray.dir;
+            match world.resolve(&medium, &event) {
+                None => break,
+                Some(Resolved::Interface { hit, n1, n2, after }) => {
+                    let n = if hit.normal.dot(wo) >= 0.0 {
+                        hit.normal
+                    } else {
+                        -hit.normal
+                    };
+                    let f = fresnel_dielectric(wo.dot(n).clamp(0.0, 1.0), n1, n2);
+                    let refracted = if s.next_f64() >= f {
+                        refract(wo, n, n1 / n2)
+                    } else {
+                        None
+                    };
+                    match refracted {
+                        Some(dt) => {
+                            r = world.leave(&hit, dt);
+                            medium = after;
+                        }
+                        None => r = world.leave(&hit, reflect(wo, n)),
+                    }
+                    prev = None;
+                }
+                Some(Resolved::Opaque(hit)) => {
+                    let material = world.material(hit.leaf);
+                    let front = hit.normal.dot(wo) >= 0.0;
+                    let n = if front { hit.normal } else { -hit.normal };
+                    if let Material::Emissive { radiance, .. } = material
+                        && front
+                    {
+                        l += beta * *radiance;
+                    }
+                    let Some(bsdf) = Bsdf::of(material) else {
+                        break;
+                    };
+                    let frame = Frame::new(n);
+                    let wo_local = frame.to_local(wo);
+                    let (u_light, u_a, u_b) = (s.next_f64(), s.next_f64(), s.next_f64());
+                    if n_lights > 0 && bsdf.has_smooth_part() {
+                        let li = ((u_light * n_lights as f64) as usize).min(n_lights - 1);
+                        let e = &world.emitters[li];
+                        if let Some(ls) = e.sample(hit.point, u_a, u_b) {
+                            let wi_local = frame.to_local(ls.wi);
+                            let f = if wi_local.z > 0.0 {
+                                bsdf.eval(wo_local, wi_local)
+                            } else {
+                                DVec3::ZERO
+                            };
+                            if f != DVec3::ZERO {
+                                stats.rays += 1;
+                                if !world.occluded(&hit, ls.wi, ls.distance, li) {
+                                    let lp = ls.pdf * select;
+                                    let w = if ls.delta {
+                                        1.0
+                                    } else {
+                                        power_heuristic(lp, bsdf.pdf(wo_local, wi_local))
+                                    };
+                                    l += beta * f * ls.radiance * (wi_local.z * w / lp);
+                                }
+                            }
+                        }
+                    }
+                    let (u0, u1, u2) = (s.next_f64(), s.next_f64(), s.next_f64());
+                    let Some(bs) = bsdf.sample(wo_local, u0, u1, u2) else {
+                        break;
+                    };
+                    beta *= bs.weight;
+                    prev = (!bs.delta).then_some((bs.pdf, hit.point));
+                    r = world.leave(&hit, frame.to_world(bs.wi).normalize());
+                }
+            }
+            if depth >= ROULETTE_DEPTH {
+                let q = beta.max_element().min(0.95);
+                if !(s.next_f64() < q) {
+                    break;
+                }
+                beta /= q;
+            }
+        }
+        l
+    }
+}
