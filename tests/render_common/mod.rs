@@ -1,0 +1,61 @@
+//! Shared helpers of the `render_*` integration tests: models from OpenSCAD source with
+//! materials given per leaf, and cameras.
+#![allow(dead_code)]
+
+use std::path::Path;
+
+use csgkit::csg::lowered::LoweredTree;
+use csgkit::lang::{LoadOptions, load_source};
+use csgkit::scene::{Camera, Light, Material, Scene};
+use glam::DVec3;
+
+/// Evaluates and lowers OpenSCAD source; panics on errors.
+pub fn lowered(src: &str) -> LoweredTree {
+    let model = load_source(
+        Path::new("test.scad"),
+        src.to_string(),
+        &LoadOptions::default(),
+    );
+    assert!(!model.failed, "model failed: {:?}", model.errors().next());
+    csgkit::csg::lower(&model.tree).expect("lowering")
+}
+
+/// A scene with one material per leaf (by leaf index) and the given lights.
+pub fn scene(
+    tree: &LoweredTree,
+    material: impl Fn(usize) -> Material,
+    lights: Vec<Light>,
+    camera: Option<Camera>,
+) -> Scene {
+    Scene {
+        materials: (0..tree.leaves.len()).map(material).collect(),
+        lights,
+        camera,
+        default_lights: false,
+    }
+}
+
+pub fn diffuse(v: f64) -> Material {
+    Material::Diffuse {
+        albedo: DVec3::splat(v),
+    }
+}
+
+pub fn glass(ior: f64) -> Material {
+    Material::Glass {
+        ior,
+        absorption: DVec3::ONE,
+        absorption_distance: 1.0,
+    }
+}
+
+pub fn camera(eye: [f64; 3], center: [f64; 3], up: [f64; 3], fov: f64) -> Camera {
+    Camera {
+        eye: DVec3::from(eye),
+        center: DVec3::from(center),
+        up: DVec3::from(up),
+        fov,
+        aperture: 0.0,
+        focus_distance: None,
+    }
+}
