@@ -12,7 +12,7 @@ use render_common::*;
 fn render_ascii(src: &str, cam: csgkit::scene::Camera, w: u32, h: u32, view: DebugView) -> String {
     let tree = lowered(src);
     let sc = scene(&tree, |_| diffuse(0.5), vec![], None);
-    let objects = ObjectTrees::split(&tree, &sc.materials);
+    let objects = ObjectTrees::split(&tree);
     let world = World::new(&tree, &objects, &sc).unwrap();
     let rays = CameraRays::new(&cam, w, h).unwrap();
     ascii(&world, &rays, view)

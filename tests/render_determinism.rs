@@ -39,7 +39,7 @@ fn image(threads: usize, integrator: &dyn Integrator, seed: u64) -> (Vec<f32>, V
         vec![light],
         None,
     );
-    let objects = ObjectTrees::split(&tree, &sc.materials);
+    let objects = ObjectTrees::split(&tree);
     let world = World::new(&tree, &objects, &sc).unwrap();
     let cam = camera([0.0, -18.0, 9.0], [0.0, 0.0, 1.5], [0.0, 0.0, 1.0], 40.0);
     let rays = CameraRays::new(&cam, 40, 30).unwrap();

@@ -3,12 +3,12 @@
 //! Lₑ Σ ρᵏ). The path tracer must converge to it in every pixel.
 //!
 //! Sample count from the variance: with cosine sampling every bounce multiplies the
-//! throughput by exactly ρ, so the first four emission terms are exact and the only noise
-//! is Russian roulette's tail T (it survives the fourth vertex with probability ρ⁴ and
+//! throughput by exactly ρ, so the first six emission terms are exact and the only noise
+//! is Russian roulette's tail T (it survives the sixth vertex with probability ρ⁶ and
 //! then each further one with probability ρ, adding Lₑ per vertex). For ρ = 1/2:
-//! E[T²] = ρ⁴(1+ρ)/(1−ρ)² = 0.375 Lₑ², E[T] = ρ⁴/(1−ρ) = 0.125 Lₑ, so σ = 0.60 Lₑ, 30 % of
-//! the answer 2 Lₑ per sample. At 16 384 samples per pixel the standard error is 0.23 %,
-//! so 1 % is 4.3σ for each of the 36 pixels (and the 36-pixel mean is within 0.2 %, 5σ).
+//! E[T²] = ρ⁶(1+ρ)/(1−ρ)² = 0.094 Lₑ², E[T] = ρ⁶/(1−ρ) = 0.031 Lₑ, so σ = 0.30 Lₑ, 15 % of
+//! the answer 2 Lₑ per sample. At 4096 samples per pixel the standard error is 0.24 %, so
+//! 1 % is 4.2σ for each of the 36 pixels (and the 36-pixel mean is within 0.2 %, 5σ).
 
 mod render_common;
 
@@ -32,7 +32,7 @@ fn white_furnace_converges_to_le_over_one_minus_rho() {
         vec![],
         None,
     );
-    let objects = ObjectTrees::split(&tree, &sc.materials);
+    let objects = ObjectTrees::split(&tree);
     let world = World::new(&tree, &objects, &sc).unwrap();
     let cam = camera([0.0, 0.0, 0.3], [1.0, 0.2, 0.0], [0.0, 0.0, 1.0], 90.0);
     let rays = CameraRays::new(&cam, 6, 6).unwrap();
@@ -41,7 +41,7 @@ fn white_furnace_converges_to_le_over_one_minus_rho() {
         &rays,
         &PathTracer { max_depth: 1000 },
         &Budget {
-            spp: 16_384,
+            spp: 4096,
             time_limit: None,
             seed: 11,
         },
@@ -62,5 +62,5 @@ fn white_furnace_converges_to_le_over_one_minus_rho() {
         }
     }
     assert!((mean - want).abs() < 0.002 * want, "mean {mean} vs {want}");
-    assert_eq!(out.film.spp, 16_384);
+    assert_eq!(out.film.spp, 4096);
 }

@@ -62,7 +62,7 @@ fn displacement(inp: Ray, out_point: DVec3, out_dir: DVec3) -> (f64, f64) {
 fn slab_displaces_a_ray_by_the_analytic_amount() {
     let tree = lowered("translate([-50, -50, -1]) cube([100, 100, 2]);");
     let sc = scene(&tree, |_| glass(1.5), vec![], None);
-    let objects = ObjectTrees::split(&tree, &sc.materials);
+    let objects = ObjectTrees::split(&tree);
     let world = build(&tree, &objects, &sc);
     let t = 2.0;
     for deg in [10.0f64, 30.0, 45.0, 60.0, 75.0] {
@@ -99,7 +99,7 @@ fn touching_slabs_are_one_interface() {
     );
 
     let sc = scene(&tree, |_| glass(1.5), vec![], None);
-    let objects = ObjectTrees::split(&tree, &sc.materials);
+    let objects = ObjectTrees::split(&tree);
     let world = build(&tree, &objects, &sc);
     let path = refraction_path(&world, inp);
     let last = path.last().unwrap();
@@ -118,7 +118,7 @@ fn touching_slabs_are_one_interface() {
         vec![],
         None,
     );
-    let objects = ObjectTrees::split(&tree, &sc.materials);
+    let objects = ObjectTrees::split(&tree);
     let world = build(&tree, &objects, &sc);
     let path = refraction_path(&world, inp);
     let ns: Vec<(f64, f64)> = path.iter().map(|p| (p.1, p.2)).collect();
@@ -143,7 +143,7 @@ fn nested_medium_refracts_with_the_ratio_of_indices() {
         vec![],
         None,
     );
-    let objects = ObjectTrees::split(&tree, &sc.materials);
+    let objects = ObjectTrees::split(&tree);
     let world = build(&tree, &objects, &sc);
     let inp = Ray::new(DVec3::new(0.0, 0.0, 30.0), DVec3::new(0.0, 0.0, -1.0));
     let path = refraction_path(&world, inp);
@@ -200,7 +200,7 @@ fn beer_expected(d: f64, absorption: f64) -> f64 {
 fn beer_law_through_a_thick_slab_whitted() {
     let d = 3.0;
     let (tree, sc) = beer_setup(d);
-    let objects = ObjectTrees::split(&tree, &sc.materials);
+    let objects = ObjectTrees::split(&tree);
     let world = build(&tree, &objects, &sc);
     let w = Whitted {
         max_depth: 64,
@@ -229,7 +229,7 @@ fn beer_law_through_a_thick_slab_path_traced() {
     // red channel), so 1 % is over 10σ.
     let d = 3.0;
     let (tree, sc) = beer_setup(d);
-    let objects = ObjectTrees::split(&tree, &sc.materials);
+    let objects = ObjectTrees::split(&tree);
     let world = build(&tree, &objects, &sc);
     let p = PathTracer { max_depth: 64 };
     let ray = Ray::new(DVec3::new(0.0, 0.0, 10.0), -DVec3::Z);
@@ -249,7 +249,7 @@ fn beer_law_through_a_thick_slab_path_traced() {
 #[test]
 fn resolve_sees_the_panel_through_glass() {
     let (tree, sc) = beer_setup(1.0);
-    let objects = ObjectTrees::split(&tree, &sc.materials);
+    let objects = ObjectTrees::split(&tree);
     let world = build(&tree, &objects, &sc);
     let r: TraceRay = world.camera_ray(Ray::new(DVec3::new(0.0, 0.0, 10.0), -DVec3::Z));
     assert!(matches!(

@@ -1,166 +1,118 @@
 //! Everything the integrators ask of the scene: the first thing a ray meets (a solid's
 //! surface or an area light), shadow tests, and the media a ray travels through.
 //!
-//! Rays in air use one [`Tracer`] over the whole tree. A ray inside glass must see
-//! surfaces the whole solid's regularised union hides (a glass object touching another, or
-//! nested in one), so when the scene has glass the top-level objects are also traced
-//! separately: every top-level child (of the root union) that holds glass gets its own
-//! tracer, and all other children share one. Inside glass the ray asks each of these and
-//! takes the nearest crossing, gathering every crossing within the leaving window of it
-//! (touching faces are one interface). A stack of the objects the ray is inside names the
-//! media on both sides of each interface ([`Medium`]); the most recently entered object is
-//! the medium (Schmidt & Budge, "Simple Nested Dielectrics in Ray Traced Images", 2002).
+//! Every top-level object (child of the root union) is traced by a tracer of its own,
+//! over a BVH of the objects' boxes, nearest first. Two reasons: a ray leaving a surface
+//! starts inside the root union's box, where the kernel must evaluate the union in full,
+//! while here it pays only for the objects its path actually meets; and a ray inside glass
+//! must see surfaces the whole solid's regularised union hides (a glass object touching
+//! another, or nested in one). The nearest crossing is taken together with every crossing
+//! of other objects within the kernel's leaving window of it (touching faces are one
+//! interface). A stack of the objects the ray is inside names the media on both sides of
+//! each interface ([`Medium`]); the most recently entered object is the medium (Schmidt &
+//! Budge, "Simple Nested Dielectrics in Ray Traced Images", 2002). The whole-tree tracer
+//! serves the debug views and models that are a single object.
 //!
 //! Leaving surfaces uses the kernel's [`Tracer::leaving`] (by leaf id and a scale-aware
 //! window), never a fixed epsilon. Area lights are not solids: they are intersected here,
-//! analytically, and block shadow rays to other lights.
+//! analytically, as emitting sheets that add light to a ray and let it pass.
 //!
 //! Knows the lowered tree, `trace`, `scene` and the lights; nothing of integrators.
 
 use glam::DVec3;
 
-use crate::csg::lowered::{LKind, LNode, LeafId, LoweredTree, Primitive, Root};
+use crate::accel::{Bvh, SlabRay};
+use crate::csg::bounds::Aabb3;
+use crate::csg::lowered::{LKind, LNode, LeafId, LoweredTree, NodeId, Root};
 use crate::scene::{Material, Scene};
 use crate::trace::{Hit, Leaving, Ray, TraceError, Tracer};
 
 use super::lights::{Emitter, LightError, LightHit, studio_rig};
 use super::optics::beer_transmittance;
 
-/// More glass objects than this are traced as one (nested and touching glass then merge).
-pub const MAX_GLASS_OBJECTS: usize = 64;
 /// Nesting depth of media tracked.
 const MAX_MEDIA: usize = 8;
+/// Crossings gathered at one place (touching objects).
+const MAX_GATHER: usize = 8;
+/// The leaf id given to a tracer for a ray leaving a surface that is not its own.
+const FOREIGN_LEAF: LeafId = LeafId(u32::MAX - 1);
 
-/// The per-object trees (module docs), built before the [`World`] that borrows them.
+/// The top-level objects as trees of their own (module docs), built before the
+/// [`World`] that borrows them. Leaves are renumbered per object; `home` maps back.
 #[derive(Debug, Default)]
 pub struct ObjectTrees {
     trees: Vec<LoweredTree>,
-    /// Object of every leaf.
-    leaf_object: Vec<u32>,
-    /// Too many glass objects: media are not separated.
-    pub merged: bool,
+    /// Per object: global leaf id of every local leaf.
+    global: Vec<Vec<u32>>,
+    /// Per global leaf: (object, local leaf id).
+    home: Vec<(u32, u32)>,
 }
 
 impl ObjectTrees {
-    /// Splits the tree's top-level objects when any leaf is glass (else builds nothing).
-    pub fn split(tree: &LoweredTree, materials: &[Material]) -> ObjectTrees {
-        let is_glass = |l: usize| matches!(materials.get(l), Some(Material::Glass { .. }));
+    /// Splits the root union into its children (nothing to split: no objects, the whole
+    /// tracer is the one object).
+    pub fn split(tree: &LoweredTree) -> ObjectTrees {
         let Some(root) = tree.solid_root() else {
             return ObjectTrees::default();
         };
-        if !(0..tree.leaves.len()).any(is_glass) {
+        let LKind::Union(children) = &tree.node(root).kind else {
             return ObjectTrees::default();
-        }
-        let children: Vec<_> = match &tree.node(root).kind {
-            LKind::Union(c) => c.clone(),
-            _ => vec![root],
         };
-        let mut glass = Vec::new();
-        let mut rest = Vec::new();
-        let mut leaves_of = Vec::new();
-        for &c in &children {
-            let mut leaves = Vec::new();
-            collect_leaves(tree, c, &mut leaves);
-            if leaves.iter().any(|l| is_glass(l.0 as usize)) {
-                glass.push(c);
-            } else {
-                rest.push(c);
+        let mut out = ObjectTrees {
+            home: vec![(0, 0); tree.leaves.len()],
+            ..ObjectTrees::default()
+        };
+        for (oi, &c) in children.iter().enumerate() {
+            let (t, global) = compact_subtree(tree, c);
+            for (local, &g) in global.iter().enumerate() {
+                out.home[g as usize] = (oi as u32, local as u32);
             }
-            leaves_of.push((c, leaves));
+            out.trees.push(t);
+            out.global.push(global);
         }
-        if glass.len() > MAX_GLASS_OBJECTS {
-            return ObjectTrees {
-                merged: true,
-                ..ObjectTrees::default()
-            };
-        }
-        let mut leaf_object = vec![0u32; tree.leaves.len()];
-        let mut trees = Vec::new();
-        let mut groups: Vec<Vec<_>> = glass.iter().map(|&g| vec![g]).collect();
-        if !rest.is_empty() {
-            groups.push(rest);
-        }
-        for (oi, group) in groups.iter().enumerate() {
-            let mut member = vec![false; tree.leaves.len()];
-            for (c, leaves) in &leaves_of {
-                if group.contains(c) {
-                    for l in leaves {
-                        member[l.0 as usize] = true;
-                        leaf_object[l.0 as usize] = oi as u32;
-                    }
-                }
-            }
-            trees.push(object_tree(tree, group, &member));
-        }
-        ObjectTrees {
-            trees,
-            leaf_object,
-            merged: false,
-        }
+        out
     }
 }
 
-fn collect_leaves(tree: &LoweredTree, id: crate::csg::lowered::NodeId, out: &mut Vec<LeafId>) {
-    match &tree.node(id).kind {
-        LKind::Leaf(l) => out.push(*l),
+/// The subtree under `root` as a tree of its own: nodes and leaves renumbered (children
+/// before parents), profiles kept whole when an extrusion needs them. Returns the global
+/// id of every local leaf.
+fn compact_subtree(tree: &LoweredTree, root: NodeId) -> (LoweredTree, Vec<u32>) {
+    let mut t = LoweredTree::empty();
+    let mut global = Vec::new();
+    let new_root = copy_node(tree, root, &mut t, &mut global);
+    if t.leaves.iter().any(|l| l.primitive.profile().is_some()) {
+        t.profiles = tree.profiles.clone();
+    }
+    t.root = Root::Solid(new_root);
+    (t, global)
+}
+
+fn copy_node(tree: &LoweredTree, id: NodeId, t: &mut LoweredTree, global: &mut Vec<u32>) -> NodeId {
+    let n = tree.node(id);
+    let kind = match &n.kind {
+        LKind::Leaf(l) => {
+            let mut leaf = tree.leaves[l.0 as usize].clone();
+            leaf.node = NodeId(t.nodes.len() as u32);
+            global.push(l.0);
+            t.leaves.push(leaf);
+            LKind::Leaf(LeafId(t.leaves.len() as u32 - 1))
+        }
         LKind::Union(c) | LKind::Intersection(c) | LKind::Difference(c) => {
-            for &k in c {
-                collect_leaves(tree, k, out);
+            let kids: Vec<NodeId> = c.iter().map(|&k| copy_node(tree, k, t, global)).collect();
+            match &n.kind {
+                LKind::Union(_) => LKind::Union(kids),
+                LKind::Intersection(_) => LKind::Intersection(kids),
+                _ => LKind::Difference(kids),
             }
         }
-    }
-}
-
-/// A copy of the tree whose root is `group` (one node, or a new union of several); leaves
-/// outside it become unit spheres and unreachable nodes single leaves, so building its
-/// tracer costs nothing for them.
-fn object_tree(
-    tree: &LoweredTree,
-    group: &[crate::csg::lowered::NodeId],
-    member: &[bool],
-) -> LoweredTree {
-    let mut t = tree.clone();
-    let keep_leaf = group
-        .iter()
-        .find_map(|&g| {
-            let mut l = Vec::new();
-            collect_leaves(tree, g, &mut l);
-            l.first().copied()
-        })
-        .unwrap_or(LeafId(0));
-    for (i, leaf) in t.leaves.iter_mut().enumerate() {
-        if !member[i] {
-            leaf.primitive = Primitive::Sphere { r: 1.0 };
-        }
-    }
-    let mut reach = vec![false; t.nodes.len()];
-    let mut stack: Vec<_> = group.to_vec();
-    while let Some(n) = stack.pop() {
-        reach[n.0 as usize] = true;
-        if let LKind::Union(c) | LKind::Intersection(c) | LKind::Difference(c) = &tree.node(n).kind
-        {
-            stack.extend_from_slice(c);
-        }
-    }
-    for (i, node) in t.nodes.iter_mut().enumerate() {
-        if !reach[i] {
-            node.kind = LKind::Leaf(keep_leaf);
-        }
-    }
-    t.root = if group.len() == 1 {
-        Root::Solid(group[0])
-    } else {
-        let bbox = group.iter().fold(crate::csg::bounds::Aabb3::EMPTY, |b, g| {
-            b.union(&tree.node(*g).bbox)
-        });
-        t.nodes.push(LNode {
-            kind: LKind::Union(group.to_vec()),
-            bbox,
-            span: tree.node(group[0]).span,
-        });
-        Root::Solid(crate::csg::lowered::NodeId(t.nodes.len() as u32 - 1))
     };
-    t
+    t.nodes.push(LNode {
+        kind,
+        bbox: n.bbox,
+        span: n.span,
+    });
+    NodeId(t.nodes.len() as u32 - 1)
 }
 
 /// The objects a ray is inside, innermost last.
@@ -220,11 +172,6 @@ pub enum Event {
         object: u32,
         others: [Option<(Hit, u32)>; 3],
     },
-    /// An area light, by index into [`World::emitters`].
-    Light {
-        light: usize,
-        hit: LightHit,
-    },
     Miss,
 }
 
@@ -250,12 +197,12 @@ type ObjectHit = (Hit, u32, [Option<(Hit, u32)>; 3]);
 pub struct World<'a> {
     pub tracer: Tracer<'a>,
     objects: Vec<Tracer<'a>>,
-    leaf_object: &'a [u32],
+    /// Over the objects' boxes.
+    object_bvh: Option<Bvh>,
+    trees: &'a ObjectTrees,
     pub materials: Vec<Material>,
     pub emitters: Vec<Emitter>,
     pub has_glass: bool,
-    /// Glass objects could not be separated (see [`ObjectTrees::merged`]).
-    pub media_merged: bool,
 }
 
 /// Why a world cannot be built.
@@ -301,14 +248,24 @@ impl<'a> World<'a> {
             .materials
             .iter()
             .any(|m| matches!(m, Material::Glass { .. }));
+        let pad = 1e-9 * tracer.scale();
+        let boxes: Vec<Aabb3> = objects
+            .trees
+            .iter()
+            .map(|t| {
+                let b = t.bbox().unwrap_or(Aabb3::EMPTY);
+                if b.is_empty() { b } else { Aabb3::new(b.min - pad, b.max + pad) }
+            })
+            .collect();
+        let object_bvh = (!boxes.is_empty()).then(|| Bvh::build(&boxes, 2));
         Ok(World {
             tracer,
             objects: object_tracers,
-            leaf_object: &objects.leaf_object,
+            object_bvh,
+            trees: objects,
             materials: scene.materials.clone(),
             emitters,
             has_glass,
-            media_merged: objects.merged,
         })
     }
 
@@ -330,35 +287,38 @@ impl<'a> World<'a> {
         TraceRay { ray, leaving: None }
     }
 
-    /// The first surface or area light along the ray, inside `medium`.
+    /// The first surface along the ray, inside `medium`. Area lights are not surfaces:
+    /// see [`lights_along`](Self::lights_along).
     pub fn intersect(&self, r: &TraceRay, medium: &Medium) -> Event {
-        let surface = if medium.is_empty() || self.objects.is_empty() {
+        let _ = medium;
+        let surface = if self.objects.is_empty() {
             self.closest(&self.tracer, r, f64::INFINITY)
-                .map(|h| (h, self.object_of(h.leaf), [None; 3]))
+                .map(|h| (h, 0, [None; 3]))
         } else {
             self.closest_of_objects(r)
         };
-        let t_max = surface.map_or(f64::INFINITY, |s| s.0.t);
-        let mut light: Option<(usize, LightHit)> = None;
-        for (i, e) in self.emitters.iter().enumerate() {
-            let limit = light.map_or(t_max, |l| l.1.t);
-            if let Some(h) = e.intersect(&r.ray, 0.0, limit) {
-                light = Some((i, h));
-            }
-        }
-        match (light, surface) {
-            (Some((light, hit)), _) => Event::Light { light, hit },
-            (None, Some((hit, object, others))) => Event::Surface {
+        match surface {
+            Some((hit, object, others)) => Event::Surface {
                 hit,
                 object,
                 others,
             },
-            (None, None) => Event::Miss,
+            None => Event::Miss,
         }
     }
 
-    fn object_of(&self, leaf: LeafId) -> u32 {
-        self.leaf_object.get(leaf.0 as usize).copied().unwrap_or(0)
+    /// Calls `f(light index, crossing)` for every area light the ray crosses before `t_max`
+    /// with a non-zero radiance toward the ray's origin. Area lights are emitting sheets:
+    /// they add light to a ray and let it pass (so a light just below a white ceiling
+    /// looks like a light that reflects white, as in the published Cornell box).
+    pub fn lights_along(&self, ray: &Ray, t_max: f64, mut f: impl FnMut(usize, &LightHit)) {
+        for (i, e) in self.emitters.iter().enumerate() {
+            if let Some(h) = e.intersect(ray, 0.0, t_max)
+                && h.radiance != DVec3::ZERO
+            {
+                f(i, &h);
+            }
+        }
     }
 
     fn closest(&self, tracer: &Tracer, r: &TraceRay, t_max: f64) -> Option<Hit> {
@@ -368,25 +328,48 @@ impl<'a> World<'a> {
         }
     }
 
-    /// The nearest crossing over the separate objects, with the others at the same place.
+    /// `r` as object `o` sees it: the leaving leaf in its numbering, or a foreign one.
+    fn local_ray(&self, o: u32, r: &TraceRay) -> TraceRay {
+        let mut r = *r;
+        if let Some(l) = &mut r.leaving {
+            let (home, local) = self.trees.home[l.leaf.0 as usize];
+            l.leaf = if home == o { LeafId(local) } else { FOREIGN_LEAF };
+        }
+        r
+    }
+
+    /// The nearest crossing of object `o`, with its leaf in global numbering.
+    fn object_hit(&self, o: u32, r: &TraceRay, t_max: f64) -> Option<Hit> {
+        let local = self.local_ray(o, r);
+        let mut h = self.closest(&self.objects[o as usize], &local, t_max)?;
+        h.leaf = LeafId(self.trees.global[o as usize][h.leaf.0 as usize]);
+        Some(h)
+    }
+
+    /// The nearest crossing over the objects (nearest boxes first), with the crossings of
+    /// other objects at the same place.
     fn closest_of_objects(&self, r: &TraceRay) -> Option<ObjectHit> {
-        let mut hits: [Option<(Hit, u32)>; 8] = [None; 8];
+        let bvh = self.object_bvh.as_ref()?;
+        let slab = SlabRay::new(r.ray.origin, r.ray.dir);
+        let mut hits: [Option<(Hit, u32)>; MAX_GATHER] = [None; MAX_GATHER];
         let mut n = 0;
         let mut best: Option<(Hit, u32)> = None;
-        for (oi, tracer) in self.objects.iter().enumerate() {
-            let limit = best.map_or(f64::INFINITY, |b| b.0.t + self.same_place(r, &b.0));
-            if let Some(h) = self.closest(tracer, r, limit) {
+        let mut window = 0.0;
+        bvh.traverse(&slab, 0.0, f64::INFINITY, |o, t1| {
+            if let Some(h) = self.object_hit(o, r, *t1) {
+                if best.is_none_or(|b| h.t < b.0.t) {
+                    best = Some((h, o));
+                    window = self.same_place(r, &h);
+                    *t1 = h.t + window;
+                }
                 if n < hits.len() {
-                    hits[n] = Some((h, oi as u32));
+                    hits[n] = Some((h, o));
                     n += 1;
                 }
-                if best.is_none_or(|b| h.t < b.0.t) {
-                    best = Some((h, oi as u32));
-                }
             }
-        }
+            true
+        });
         let (hit, object) = best?;
-        let window = self.same_place(r, &hit);
         let mut others = [None; 3];
         let mut k = 0;
         for (h, o) in hits[..n].iter().flatten() {
@@ -475,16 +458,22 @@ impl<'a> World<'a> {
     }
 
     /// Is the segment from `hit` toward `dir` (unit) blocked before `distance`? Solids
-    /// (glass included: shadows behind glass are black here) and area lights other than
-    /// `light` block it.
-    pub fn occluded(&self, hit: &Hit, dir: DVec3, distance: f64, light: usize) -> bool {
+    /// block it (glass included: shadows behind glass are black here); area lights do not.
+    pub fn occluded(&self, hit: &Hit, dir: DVec3, distance: f64) -> bool {
         let l = self.tracer.leaving(hit, dir);
         let far = distance * (1.0 - 1e-9);
-        for (i, e) in self.emitters.iter().enumerate() {
-            if i != light && !e.is_delta() && e.intersect(&l.ray, 0.0, far).is_some() {
-                return true;
-            }
-        }
-        self.tracer.occluded_leaving(&l, far)
+        let Some(bvh) = &self.object_bvh else {
+            return self.tracer.occluded_leaving(&l, far);
+        };
+        let slab = SlabRay::new(l.ray.origin, l.ray.dir);
+        let mut blocked = false;
+        bvh.traverse(&slab, 0.0, far, |o, _| {
+            let (home, local) = self.trees.home[hit.leaf.0 as usize];
+            let mut lo = l;
+            lo.leaf = if home == o { LeafId(local) } else { FOREIGN_LEAF };
+            blocked = self.objects[o as usize].occluded_leaving(&lo, far);
+            !blocked
+        });
+        blocked
     }
 }

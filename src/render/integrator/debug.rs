@@ -8,7 +8,7 @@ use crate::trace::Ray;
 
 use super::super::camera::CameraRays;
 use super::super::sampler::{Sampler, mix64};
-use super::super::world::{Event, Medium, World};
+use super::super::world::World;
 use super::{Integrator, RayStats};
 
 /// What the debug view shows.
@@ -78,9 +78,4 @@ pub fn ascii(world: &World, camera: &CameraRays, view: DebugView) -> String {
         out.push('\n');
     }
     out
-}
-
-/// The first event along a camera ray, for tests that look past the solid (lights too).
-pub fn first_event(world: &World, ray: Ray) -> Event {
-    world.intersect(&world.camera_ray(ray), &Medium::default())
 }

@@ -3,8 +3,9 @@
 //! reaching an area light are weighted by Veach's power heuristic (Veach & Guibas,
 //! "Optimally Combining Sampling Techniques for Monte Carlo Rendering", 1995). Glass picks
 //! reflection with the exact Fresnel probability, else refraction (weight 1 either way),
-//! and Beer absorption scales the throughput along segments inside. Russian roulette from
-//! the fourth vertex on survives with probability min(0.95, max throughput channel).
+//! and Beer absorption scales the throughput along segments inside. Russian roulette after
+//! the sixth vertex (Mitsuba's `rr_depth` 5) survives with probability min(0.95, max
+//! throughput channel).
 //!
 //! Emissive solids are lights only when a path hits them (no next-event estimation on
 //! them; their MIS weight is 1). Shadow rays stop at glass, so light through glass arrives
@@ -33,7 +34,7 @@ pub struct PathTracer {
 }
 
 /// Russian roulette starts at this vertex.
-const ROULETTE_DEPTH: u32 = 3;
+const ROULETTE_DEPTH: u32 = 5;
 
 impl Integrator for PathTracer {
     fn name(&self) -> &'static str {
@@ -57,21 +58,24 @@ impl Integrator for PathTracer {
         for depth in 0..=self.max_depth {
             stats.rays += 1;
             let event = world.intersect(&r, &medium);
-            match &event {
-                Event::Miss => break,
-                Event::Light { light, hit } => {
-                    let w = match prev {
-                        None => 1.0,
-                        Some((bsdf_pdf, p)) => {
-                            let lp = world.emitters[*light].pdf(p, r.ray.dir, hit.t) * select;
-                            power_heuristic(bsdf_pdf, lp)
-                        }
-                    };
-                    l += beta * world.transmittance(&medium, hit.t) * hit.radiance * w;
-                    break;
-                }
-                Event::Surface { hit, .. } => beta *= world.transmittance(&medium, hit.t),
+            let t = match &event {
+                Event::Miss => f64::INFINITY,
+                Event::Surface { hit, .. } => hit.t,
+            };
+            world.lights_along(&r.ray, t, |light, hit| {
+                let w = match prev {
+                    None => 1.0,
+                    Some((bsdf_pdf, p)) => {
+                        let lp = world.emitters[light].pdf(p, r.ray.dir, hit.t) * select;
+                        power_heuristic(bsdf_pdf, lp)
+                    }
+                };
+                l += beta * world.transmittance(&medium, hit.t) * hit.radiance * w;
+            });
+            if t == f64::INFINITY {
+                break;
             }
+            beta *= world.transmittance(&medium, t);
             let wo = -r.ray.dir;
             match world.resolve(&medium, &event) {
                 None => break,
@@ -123,7 +127,7 @@ impl Integrator for PathTracer {
                             };
                             if f != DVec3::ZERO {
                                 stats.rays += 1;
-                                if !world.occluded(&hit, ls.wi, ls.distance, li) {
+                                if !world.occluded(&hit, ls.wi, ls.distance) {
                                     let lp = ls.pdf * select;
                                     let w = if ls.delta {
                                         1.0

@@ -60,10 +60,16 @@ impl Whitted {
         stats.rays += 1;
         let event = world.intersect(r, medium);
         let t = match &event {
-            Event::Miss => return DVec3::ZERO,
-            Event::Light { hit, .. } => return hit.radiance * world.transmittance(medium, hit.t),
+            Event::Miss => f64::INFINITY,
             Event::Surface { hit, .. } => hit.t,
         };
+        let mut emitted = DVec3::ZERO;
+        world.lights_along(&r.ray, t, |_, h| {
+            emitted += h.radiance * world.transmittance(medium, h.t);
+        });
+        if t == f64::INFINITY {
+            return emitted;
+        }
         let through = world.transmittance(medium, t);
         let wo = -r.ray.dir;
         let l = match world.resolve(medium, &event) {
@@ -96,7 +102,7 @@ impl Whitted {
             }
             None => DVec3::ZERO,
         };
-        l * through
+        emitted + l * through
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -159,7 +165,7 @@ pub fn direct_light(
 ) -> DVec3 {
     let mut l = DVec3::ZERO;
     let n_strata = n_strata.max(1);
-    for (i, e) in world.emitters.iter().enumerate() {
+    for e in &world.emitters {
         let grid = if e.is_delta() { 1 } else { n_strata };
         let inv = 1.0 / (grid * grid) as f64;
         let mut sum = DVec3::ZERO;
@@ -180,7 +186,7 @@ pub fn direct_light(
                     continue;
                 }
                 stats.rays += 1;
-                if world.occluded(hit, ls.wi, ls.distance, i) {
+                if world.occluded(hit, ls.wi, ls.distance) {
                     continue;
                 }
                 sum += f * ls.radiance * (wi_local.z / ls.pdf);
