@@ -43,6 +43,11 @@ enum Command {
     /// mesh), doubling the grid until two resolutions agree to the tolerance; their
     /// difference is printed as the error estimate.
     Volume(VolumeArgs),
+    /// Render the model with its materials, lights and camera to a PNG or OpenEXR image.
+    ///
+    /// Progressive: passes of samples per pixel until --spp or --time-limit. Prints rays
+    /// traced, rays per second, seconds and the samples per pixel reached.
+    Render(cli::render::RenderArgs),
 }
 
 #[derive(clap::Args, Debug)]
@@ -112,6 +117,7 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Tree(args) => tree(&args),
         Command::Volume(args) => volume(&args),
+        Command::Render(args) => cli::render::run(&args),
     }
 }
 

@@ -1,5 +1,5 @@
-//! The path-traced Cornell box against Mitsuba 3's converged reference
-//! (fixtures/cornell/): at 128×128 and 64 samples per pixel our error must not exceed the
+//! The path-traced Cornell box (models/cornell.scad, through `scene::resolve`) against
+//! Mitsuba 3's converged reference (fixtures/cornell/): at 128×128 and 64 samples per pixel our error must not exceed the
 //! largest of Mitsuba's own over its five seeds at the same resolution and sample count
 //! (fixtures/cornell/mitsuba_rmse.json), and the mean must be within 1 % (no bias). The
 //! metrics are the fixture's (fixtures/cornell/README.md): `rmse_masked` leaves out the
@@ -10,7 +10,6 @@ mod render_common;
 use csgkit::io::image::read_exr_rgb;
 use csgkit::render::integrator::path::PathTracer;
 use csgkit::render::{Budget, CameraRays, ObjectTrees, World, render};
-use render_common::cornell::cornell;
 
 const RES: u32 = 128;
 const SPP: u32 = 64;
@@ -23,7 +22,12 @@ fn fixture() -> serde_json::Value {
 
 #[test]
 fn cornell_box_is_as_close_to_the_reference_as_mitsuba() {
-    let (tree, sc) = cornell(RES, RES);
+    let root = env!("CARGO_MANIFEST_DIR");
+    let path = std::path::PathBuf::from(format!("{root}/models/cornell.scad"));
+    let model = csgkit::lang::load_file(&path, &csgkit::lang::LoadOptions::default()).unwrap();
+    assert!(!model.failed);
+    let tree = csgkit::csg::lower(&model.tree).unwrap();
+    let sc = csgkit::scene::resolve(&model.tree, &tree).unwrap();
     let objects = ObjectTrees::split(&tree);
     let world = World::new(&tree, &objects, &sc).unwrap();
     let rays = CameraRays::new(sc.camera.as_ref().unwrap(), RES, RES).unwrap();
@@ -39,10 +43,10 @@ fn cornell_box_is_as_close_to_the_reference_as_mitsuba() {
         &|_, _| {},
     );
     let img = out.film.to_rgb_f32();
-    let root = env!("CARGO_MANIFEST_DIR");
-    let (w, h, reference) =
-        read_exr_rgb(std::path::Path::new(&format!("{root}/fixtures/cornell/reference_128.exr")))
-            .unwrap();
+    let (w, h, reference) = read_exr_rgb(std::path::Path::new(&format!(
+        "{root}/fixtures/cornell/reference_128.exr"
+    )))
+    .unwrap();
     assert_eq!((w, h), (RES, RES));
     let fx = fixture();
     let rect: Vec<usize> = fx["reference"]["128"]["emitter_mask_rect"]
@@ -51,7 +55,8 @@ fn cornell_box_is_as_close_to_the_reference_as_mitsuba() {
         .iter()
         .map(|v| v.as_u64().unwrap() as usize)
         .collect();
-    let (mut se_masked, mut n_masked, mut se, mut sum_img, mut sum_ref) = (0.0, 0usize, 0.0, 0.0, 0.0);
+    let (mut se_masked, mut n_masked, mut se, mut sum_img, mut sum_ref) =
+        (0.0, 0usize, 0.0, 0.0, 0.0);
     for y in 0..RES as usize {
         for x in 0..RES as usize {
             let i = (y * RES as usize + x) * 3;
@@ -84,6 +89,12 @@ fn cornell_box_is_as_close_to_the_reference_as_mitsuba() {
         out.stats.rays, out.seconds
     );
     assert!((bias - 1.0).abs() <= 0.01, "bias {bias}");
-    assert!(rmse_masked <= peer_masked, "rmse_masked {rmse_masked} > Mitsuba's {peer_masked}");
-    assert!(rmse <= peer_clamped, "rmse_clamped {rmse} > Mitsuba's {peer_clamped}");
+    assert!(
+        rmse_masked <= peer_masked,
+        "rmse_masked {rmse_masked} > Mitsuba's {peer_masked}"
+    );
+    assert!(
+        rmse <= peer_clamped,
+        "rmse_clamped {rmse} > Mitsuba's {peer_clamped}"
+    );
 }

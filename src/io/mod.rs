@@ -7,8 +7,8 @@
 
 pub mod atomic;
 pub mod csg_text;
-pub mod image;
 pub mod gltf;
+pub mod image;
 pub mod mesh_format;
 pub mod stl;
 pub mod tree_json;

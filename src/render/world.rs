@@ -254,7 +254,11 @@ impl<'a> World<'a> {
             .iter()
             .map(|t| {
                 let b = t.bbox().unwrap_or(Aabb3::EMPTY);
-                if b.is_empty() { b } else { Aabb3::new(b.min - pad, b.max + pad) }
+                if b.is_empty() {
+                    b
+                } else {
+                    Aabb3::new(b.min - pad, b.max + pad)
+                }
             })
             .collect();
         let object_bvh = (!boxes.is_empty()).then(|| Bvh::build(&boxes, 2));
@@ -333,7 +337,11 @@ impl<'a> World<'a> {
         let mut r = *r;
         if let Some(l) = &mut r.leaving {
             let (home, local) = self.trees.home[l.leaf.0 as usize];
-            l.leaf = if home == o { LeafId(local) } else { FOREIGN_LEAF };
+            l.leaf = if home == o {
+                LeafId(local)
+            } else {
+                FOREIGN_LEAF
+            };
         }
         r
     }
@@ -470,7 +478,11 @@ impl<'a> World<'a> {
         bvh.traverse(&slab, 0.0, far, |o, _| {
             let (home, local) = self.trees.home[hit.leaf.0 as usize];
             let mut lo = l;
-            lo.leaf = if home == o { LeafId(local) } else { FOREIGN_LEAF };
+            lo.leaf = if home == o {
+                LeafId(local)
+            } else {
+                FOREIGN_LEAF
+            };
             blocked = self.objects[o as usize].occluded_leaving(&lo, far);
             !blocked
         });

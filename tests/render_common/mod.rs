@@ -2,8 +2,6 @@
 //! materials given per leaf, and cameras.
 #![allow(dead_code)]
 
-pub mod cornell;
-
 use std::path::Path;
 
 use csgkit::csg::lowered::LoweredTree;
