@@ -367,7 +367,12 @@ impl<'a> World<'a> {
             if let Some(h) = self.object_hit(o, r, *t1) {
                 if best.is_none_or(|b| h.t < b.0.t) {
                     best = Some((h, o));
-                    window = self.same_place(r, &h);
+                    // Touching objects matter only at glass interfaces.
+                    window = if self.has_glass {
+                        self.same_place(r, &h)
+                    } else {
+                        0.0
+                    };
                     *t1 = h.t + window;
                 }
                 if n < hits.len() {
