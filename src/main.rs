@@ -46,6 +46,11 @@ enum Command {
     /// Check a mesh file (.stl, .glb, .gltf) for printability: closed, manifold, outward,
     /// no degenerate or self-intersecting triangles; exit status 0 only if printable.
     Check(cli::check::CheckArgs),
+    /// Render the model with its materials, lights and camera to a PNG or OpenEXR image.
+    ///
+    /// Progressive: passes of samples per pixel until --spp or --time-limit. Prints rays
+    /// traced, rays per second, seconds and the samples per pixel reached.
+    Render(cli::render::RenderArgs),
 }
 
 #[derive(clap::Args, Debug)]
@@ -116,6 +121,7 @@ fn main() -> ExitCode {
         Command::Tree(args) => tree(&args),
         Command::Volume(args) => volume(&args),
         Command::Check(args) => cli::check::run(&args),
+        Command::Render(args) => cli::render::run(&args),
     }
 }
 

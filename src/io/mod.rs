@@ -3,10 +3,12 @@
 //! * [`csg_text`]: OpenSCAD's `.csg` export of the evaluated tree (current and 2021.01).
 //! * [`tree_json`]: the lowered tree as `csgkit-tree` JSON (`docs/tree-json.md`).
 //! * [`atomic`]: writing output files atomically.
+//! * [`image`]: PNG (sRGB) and OpenEXR (linear float) images of a film.
 
 pub mod atomic;
 pub mod csg_text;
 pub mod gltf;
+pub mod image;
 pub mod mesh_format;
 pub mod stl;
 pub mod tree_json;
