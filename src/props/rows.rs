@@ -1,0 +1,282 @@
+//! Mass properties by nested one-dimensional quadrature over parallel rays.
+//!
+//! For rays along axis `a`, the chord length `L(u, v)` (and the other per-ray values) is
+//! smooth wherever the sequence of leaves a ray crosses stays the same; it changes at
+//! silhouettes (square-root folds), at walls parallel to the rays (steps) and where one
+//! surface takes over from another (kinks). A *row* (fixed `v`) is integrated over `u` by
+//! [`quad::integrate`] with that sequence as signature; the row integrals are integrated
+//! over `v` the same way, the signature of a row being the sequence of its pieces'
+//! signatures (it changes where the row's structure does). Faces square to the axes are
+//! therefore integrated exactly (an axis-aligned step is located to the resolution of
+//! f64), curved pieces spectrally. Per ray: the chord length, the first moment
+//! `∫ x dt`, and the area weight `Σ |n̂_a|` over the crossings (a surface element dS is
+//! crossed by rays along `a` on `|n̂_a| dS` of the grid, so the three axes sum to
+//! `Σ n̂_a² = 1` per element; the weight is continuous at folds, where `n̂_a → 0`).
+//!
+//! Knows nothing of files, the language or rendering.
+
+use super::RayIntervals;
+use super::quad::{self, DIM, Piecewise, Point, Settings, Vals};
+use crate::csg::bounds::Aabb3;
+use crate::trace::{Intervals, Ray};
+use glam::DVec3;
+use smallvec::SmallVec;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// The leaves a ray crosses, in order (compared), and at each crossing `t` and `dt/du`
+/// (not compared: used to find steps within one leaf, as at the inner corner of an L).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct RaySig {
+    leaves: SmallVec<[u32; 8]>,
+    ends: SmallVec<[(f64, f64); 8]>,
+}
+
+impl PartialEq for RaySig {
+    fn eq(&self, o: &RaySig) -> bool {
+        self.leaves == o.leaves
+    }
+}
+
+/// Whether rows also look for steps within one leaf by the crossings' slopes (off: it
+/// misfires on curved surfaces such as the torus, and the adaptive quadrature already
+/// resolves such steps, only more slowly).
+const STEPS_BY_SLOPE: bool = false;
+
+/// A code for the plane of a planar face: its unit normal rounded to 1e-6.
+fn face_code(n: DVec3) -> u32 {
+    let q = (n.normalize_or_zero() * 1e6).round();
+    let h = (q.x as i64).wrapping_mul(0x9E37_79B1)
+        ^ (q.y as i64).wrapping_mul(0x85EB_CA77)
+        ^ (q.z as i64).wrapping_mul(0xC2B2_AE3D);
+    (h ^ (h >> 32)) as u32
+}
+
+/// Whether the crossings of two rays a distance `du` apart can be the same smooth
+/// surfaces: each `t` moves as the slopes at both ends predict (the trapezoid rule),
+/// within what the change of slope allows (curvature) and rounding. A wall parallel to
+/// the rays between them (a step) breaks this; a NaN slope (a face along the rays)
+/// compares as consistent.
+fn consistent(p: &RaySig, q: &RaySig, du: f64, scale: f64) -> bool {
+    p.ends.iter().zip(&q.ends).all(|(&(tp, sp), &(tq, sq))| {
+        let predicted = 0.5 * (sp + sq) * du;
+        let allowed = (sq - sp).abs() * du.abs() + 1e-9 * (scale + tp.abs());
+        (tq - tp - predicted).abs().partial_cmp(&allowed) != Some(std::cmp::Ordering::Greater)
+    })
+}
+
+/// Shared by the rows of one axis: the solid, the geometry of the rays and the budget.
+pub(crate) struct Axis<'a, S: RayIntervals> {
+    pub solid: &'a S,
+    pub axis: usize,
+    /// Where the rays start along the axis (outside the box).
+    pub start: f64,
+    /// The domain in `u` and `v` (the other two axes, cyclically after `axis`).
+    pub u: (f64, f64),
+    pub v: (f64, f64),
+    pub row: Settings,
+    pub plane: Settings,
+    pub rays: &'a AtomicU64,
+    pub max_rays: u64,
+    /// The size of the box, for rounding tolerances.
+    pub scale: f64,
+}
+
+impl<S: RayIntervals> Axis<'_, S> {
+    fn dims(&self) -> (usize, usize) {
+        ((self.axis + 1) % 3, (self.axis + 2) % 3)
+    }
+
+    fn exhausted(&self) -> bool {
+        self.rays.load(Ordering::Relaxed) > self.max_rays
+    }
+
+    /// One ray at `(u, v)`: chord length, moment, area weight and the crossings' leaves.
+    fn ray(&self, u: f64, v: f64) -> Point<RaySig> {
+        let (iu, iv) = self.dims();
+        let mut origin = DVec3::ZERO;
+        origin[self.axis] = self.start;
+        origin[iu] = u;
+        origin[iv] = v;
+        let mut dir = DVec3::ZERO;
+        dir[self.axis] = 1.0;
+        let ray = Ray::new(origin, dir);
+        let mut out = Intervals::new();
+        self.solid.intervals(&ray, &mut out);
+        self.rays.fetch_add(1, Ordering::Relaxed);
+        let mut vals = [0.0; DIM];
+        let mut sig = RaySig::default();
+        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        let (iu, _) = self.dims();
+        for iv in &out {
+            for c in [&iv.enter, &iv.exit] {
+                sig.leaves.push(c.leaf.0);
+                if self.solid.faceted(c.leaf) {
+                    sig.leaves.push(face_code(c.normal));
+                }
+                sig.ends.push((c.t, -c.normal[iu] / c.normal[self.axis]));
+            }
+            let (t0, t1) = (iv.enter.t, iv.exit.t);
+            if !(t0.is_finite() && t1.is_finite()) {
+                continue;
+            }
+            let len = t1 - t0;
+            vals[0] += len;
+            let mid = ray.at(0.5 * (t0 + t1)) * len;
+            vals[1] += mid.x;
+            vals[2] += mid.y;
+            vals[3] += mid.z;
+            for c in [&iv.enter, &iv.exit] {
+                vals[4] += c.normal.normalize_or_zero()[self.axis].abs();
+                let p = ray.at(c.t);
+                lo = lo.min(p);
+                hi = hi.max(p);
+            }
+        }
+        Point {
+            x: u,
+            v: vals,
+            sig,
+            lo,
+            hi,
+        }
+    }
+}
+
+/// The rays of one row `v = const`, as a function of `u`.
+struct Row<'a, 'b, S: RayIntervals> {
+    axis: &'a Axis<'b, S>,
+    v: f64,
+}
+
+impl<S: RayIntervals> Piecewise for Row<'_, '_, S> {
+    type Sig = RaySig;
+    fn eval(&self, u: f64) -> Point<RaySig> {
+        self.axis.ray(u, self.v)
+    }
+    fn compatible(&self, p: &Point<RaySig>, q: &Point<RaySig>) -> bool {
+        p.sig == q.sig
+            && (!STEPS_BY_SLOPE || consistent(&p.sig, &q.sig, q.x - p.x, self.axis.scale))
+    }
+    fn exhausted(&self) -> bool {
+        self.axis.exhausted()
+    }
+}
+
+/// The row integrals as a function of `v`; the signature of a row is the signature of
+/// each of its pieces, in order.
+struct Plane<'a, 'b, S: RayIntervals>(&'a Axis<'b, S>);
+
+impl<S: RayIntervals> Piecewise for Plane<'_, '_, S> {
+    type Sig = Vec<RaySig>;
+    fn eval(&self, v: f64) -> Point<Vec<RaySig>> {
+        let row = Row { axis: self.0, v };
+        let (u0, u1) = self.0.u;
+        let (o, pieces) = quad::integrate_with_signature(&row, u0, u1, &self.0.row);
+        // Pieces narrower than rounding can decide (where two crossings change leaves at
+        // the same point, as a ray through a circle of two surfaces) are not structure.
+        let mut sig: Vec<RaySig> = Vec::with_capacity(pieces.len());
+        let mut dropped = false;
+        for (s, width) in pieces {
+            if width <= 1e-9 * (u1 - u0) {
+                dropped = true;
+            } else if !(dropped && sig.last() == Some(&s)) {
+                sig.push(RaySig {
+                    leaves: s.leaves,
+                    ends: SmallVec::new(),
+                });
+                dropped = false;
+            }
+        }
+        let mut vals: Vals = o.integral;
+        // The row's own error, integrated over v by the outer quadrature.
+        vals[5] = o.error[0];
+        vals[6] = o.error[1];
+        Point {
+            x: v,
+            v: vals,
+            sig,
+            lo: o.lo,
+            hi: o.hi,
+        }
+    }
+    fn parallel(&self) -> bool {
+        true
+    }
+    fn exhausted(&self) -> bool {
+        self.0.exhausted()
+    }
+}
+
+/// What one axis integrates to.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct AxisResult {
+    pub volume: f64,
+    pub moment: DVec3,
+    /// This axis's share of the area.
+    pub area: f64,
+    pub volume_error: f64,
+    pub area_error: f64,
+    pub lo: DVec3,
+    pub hi: DVec3,
+}
+
+impl<S: RayIntervals> Axis<'_, S> {
+    /// Rays along `axis` over `bbox` (a box that contains the solid), with relative
+    /// tolerance `tol` and `samples` initial samples per row and per plane.
+    pub(crate) fn new<'a>(
+        solid: &'a S,
+        bbox: &Aabb3,
+        axis: usize,
+        tol: f64,
+        samples: usize,
+        rays: &'a AtomicU64,
+        max_rays: u64,
+    ) -> Axis<'a, S> {
+        let (iu, iv) = ((axis + 1) % 3, (axis + 2) % 3);
+        let size = bbox.size();
+        // The domain reaches a little past the box so that its ends see nothing.
+        let pad = |k: usize| 1e-3 * size[k].max(1e-3 * size.max_element());
+        let u = (bbox.min[iu] - pad(iu), bbox.max[iu] + pad(iu));
+        let v = (bbox.min[iv] - pad(iv), bbox.max[iv] + pad(iv));
+        let depth = size[axis] + 2.0 * pad(axis);
+        let (wu, wv) = (u.1 - u.0, v.1 - v.0);
+        // Rows are integrated ten times tighter than the plane, whose values they are.
+        let row = Settings {
+            samples,
+            tol: [0.1 * tol, 0.1 * tol],
+            floor: [1e-4 * tol * wu * depth, 1e-4 * tol * wu],
+            max_depth: 40,
+        };
+        let plane = Settings {
+            samples,
+            tol: [tol, tol],
+            floor: [1e-4 * tol * wu * wv * depth, 1e-4 * tol * wu * wv],
+            max_depth: 40,
+        };
+        Axis {
+            solid,
+            axis,
+            start: bbox.min[axis] - size[axis].max(size.max_element() * 1e-3),
+            u,
+            v,
+            row,
+            plane,
+            rays,
+            max_rays,
+            scale: size.max_element(),
+        }
+    }
+
+    pub(crate) fn integrate(&self) -> AxisResult {
+        let o = quad::integrate(&Plane(self), self.v.0, self.v.1, &self.plane);
+        AxisResult {
+            volume: o.integral[0],
+            moment: DVec3::new(o.integral[1], o.integral[2], o.integral[3]),
+            area: o.integral[4],
+            volume_error: o.error[0] + o.integral[5],
+            area_error: o.error[1] + o.integral[6],
+            lo: o.lo,
+            hi: o.hi,
+        }
+    }
+}
