@@ -1,5 +1,6 @@
 //! Properties of the booleans over random trees (proptest): A ∪ A = A, A − A = ∅, the order
-//! of children never changes any interval, and the BVH gives what a brute-force scan gives.
+//! of children never changes any interval, the BVH gives what a brute-force scan gives, and
+//! V(A∪B) + V(A∩B) = V(A) + V(B), V(A−B) = V(A) − V(A∩B) on a common set of rays.
 //!
 //! Trees are OpenSCAD source: spheres, boxes and cone frustums on a coarse grid of
 //! positions, sizes and right-angle-ish rotations, so that coincident faces, shared edges
@@ -167,6 +168,35 @@ proptest! {
                 prop_assert_eq!(fast.contains(p), brute.contains(p));
             }
         }
+    }
+
+    #[test]
+    fn volumes_add_up(a in tree(), b in tree()) {
+        // On one common set of rays (a fixed grid over the union's box, no refinement) the
+        // chord lengths obey L(A∪B) + L(A∩B) = L(A) + L(B) and L(A−B) = L(A) − L(A∩B) ray
+        // by ray, so the volumes do to rounding.
+        let (a, b) = (a.src(false), b.src(false));
+        let srcs = [
+            a.clone(),
+            b.clone(),
+            format!("union() {{ {a} {b} }}"),
+            format!("intersection() {{ {a} {b} }}"),
+            format!("difference() {{ {a} {b} }}"),
+        ];
+        let trees: Vec<_> = srcs.iter().map(|s| lowered(s)).collect();
+        let Some(bbox) = trees[2].bbox().filter(|b| !b.is_empty()) else {
+            return Ok(());
+        };
+        let v: Vec<f64> = trees
+            .iter()
+            .map(|t| {
+                let tracer = Tracer::new(t).unwrap();
+                csgkit::props::mass_properties_at(&tracer, &bbox, 24, 0).0
+            })
+            .collect();
+        let scale = bbox.size().x * bbox.size().y * bbox.size().z;
+        prop_assert!((v[2] + v[3] - v[0] - v[1]).abs() <= 1e-12 * scale, "{:?}", v);
+        prop_assert!((v[4] - (v[0] - v[3])).abs() <= 1e-12 * scale, "{:?}", v);
     }
 
     #[test]

@@ -127,3 +127,103 @@ fn torus_by_rotate_extrude() {
 fn l_shaped_linear_extrude() {
     check("linear_extrude_L", 1e-4);
 }
+
+/// Volume of OpenSCAD source at relative tolerance `tol`, checked against `exact` as
+/// [`check`] does; returns the relative error.
+fn check_source(name: &str, src: &str, exact: f64, tol: f64) -> f64 {
+    let model = csgkit::lang::load_source(
+        Path::new("test.scad"),
+        src.to_string(),
+        &csgkit::lang::LoadOptions::default(),
+    );
+    assert!(!model.failed, "{name} did not evaluate");
+    let tree = csgkit::csg::lower(&model.tree).unwrap();
+    let tracer = Tracer::new(&tree).unwrap();
+    let accuracy = Accuracy {
+        tolerance: tol,
+        ..Accuracy::default()
+    };
+    let m = mass_properties(&tracer, &tree.bbox().unwrap(), &accuracy, |_| {});
+    let err = (m.volume - exact).abs();
+    println!(
+        "{name}: {} vs {exact}, error {:.2e} relative, estimate {:.2e}, {} rays",
+        m.volume,
+        err / exact,
+        m.volume_error / exact,
+        m.rays
+    );
+    assert!(m.converged, "{name}: did not converge");
+    assert!(
+        err <= m.volume_error + 1e-12 * exact,
+        "{name}: error {err:e} exceeds the estimate {:e}",
+        m.volume_error
+    );
+    assert!(
+        err <= tol * exact,
+        "{name}: relative error {:e}",
+        err / exact
+    );
+    err / exact
+}
+
+#[test]
+fn steinmetz_tricylinder() {
+    // Three unit cylinders along the axes: 8(2 − √2) r³.
+    let src = "intersection() {
+        cylinder(r = 1, h = 4, center = true);
+        rotate([90, 0, 0]) cylinder(r = 1, h = 4, center = true);
+        rotate([0, 90, 0]) cylinder(r = 1, h = 4, center = true);
+    }";
+    check_source("tricylinder", src, 8.0 * (2.0 - 2f64.sqrt()), 1e-5);
+}
+
+#[test]
+fn lens_of_two_spheres() {
+    // Two unit spheres a distance d = 1 apart: π (4r + d)(2r − d)² / 12 = 5π/12.
+    let src = "intersection() { sphere(1); translate([1, 0, 0]) sphere(1); }";
+    check_source("lens", src, 5.0 * std::f64::consts::PI / 12.0, 1e-5);
+}
+
+#[test]
+fn menger_sponge_level_three_is_exact() {
+    // Only faces square to the axes: every change of a chord is a step, located to the
+    // resolution of f64, so the quadrature is exact up to rounding.
+    check("menger3", 1e-9);
+}
+
+#[test]
+fn the_csg_dice_closed_form() {
+    // Cube [-1, 1]³ ∩ ball(1.35) − three cylinders r = 0.7 along the axes. The ball cuts
+    // six disjoint caps of height 0.35 off the cube; the cylinders lie inside the rest,
+    // and their union is, by inclusion–exclusion, 3·2πr² − 3·(16/3)r³ + 8(2 − √2)r³.
+    let src = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/models/csg-dice.scad"))
+        .unwrap();
+    check_source("csg-dice", &src, csg_dice_volume(), 1e-6);
+}
+
+fn csg_dice_volume() -> f64 {
+    use std::f64::consts::PI;
+    let (big, h, r) = (1.35f64, 0.35f64, 0.7f64);
+    let cube_ball = 4.0 / 3.0 * PI * big.powi(3) - 6.0 * PI * h * h * (3.0 * big - h) / 3.0;
+    let cylinders = 6.0 * PI * r * r - 16.0 * r.powi(3) + 8.0 * (2.0 - 2f64.sqrt()) * r.powi(3);
+    cube_ball - cylinders
+}
+
+#[test]
+fn extreme_scales_keep_the_relative_accuracy() {
+    // The cube ∩ ball reference model at 1, 1e-4 and 1e5 units.
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/reference-models");
+    let src = std::fs::read_to_string(dir.join("cube_sphere_intersection.scad")).unwrap();
+    let exact = analytic_volume("cube_sphere_intersection");
+    let unit = check_source("cube ∩ ball", &src, exact, 1e-5);
+    for s in [1e-4f64, 1e5] {
+        let scaled = format!("scale({s}) {{ {src} }}");
+        let name = format!("cube ∩ ball × {s}");
+        let rel = check_source(&name, &scaled, exact * s.powi(3), 1e-5);
+        // The same relative accuracy: the quadrature works in units of the box.
+        assert!(
+            rel <= unit.max(1e-10) * 100.0,
+            "scale {s}: {rel:e} vs {unit:e}"
+        );
+    }
+}
