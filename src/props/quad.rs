@@ -437,10 +437,11 @@ impl<F: Piecewise> Ctx<'_, F> {
             let dx = h * (t0.cos() - t1.cos());
             let allowed = self.set.tol[k] * kron[c].abs() + self.set.floor[k] * dx / self.w;
             ok &= err <= allowed;
-            // Halving an interval at least quarters the error of a piece that is smooth
-            // or has a kink; an error that does not shrink is noise of the integrand
-            // (the rows' own tolerance, for the plane) that refining cannot remove.
-            stalled &= err <= allowed || err > 0.9 * parent[k];
+            // Halving an interval quarters the error of a piece with a kink and halves it
+            // at a step; an error that shrinks less (by under 30%) is noise of the
+            // integrand (the rows' own tolerance, for the plane) that refining cannot
+            // remove.
+            stalled &= err <= allowed || err > 0.7 * parent[k];
         }
         if ok || (depth >= 4 && stalled) || depth >= self.set.max_depth || self.f.exhausted() {
             out.integral = kron;
