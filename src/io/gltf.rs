@@ -29,7 +29,7 @@ use json::validation::{Checked, USize64};
 
 use super::atomic::write_atomic;
 pub use super::mesh_format::MeshIoError;
-use super::mesh_format::{MeshFormat, to_f32, weld_soup};
+use super::mesh_format::{MeshFormat, read_limited, to_f32, weld_soup};
 use crate::mesh::{IndexedMesh, Part};
 
 /// Writes `mesh` as `.glb` or `.gltf` (by extension), atomically.
@@ -271,7 +271,7 @@ fn material(rgba: [f64; 4]) -> json::Material {
 
 /// Reads a `.glb` or `.gltf` file (see the module docs for what is accepted).
 pub fn read_gltf(path: &Path) -> Result<IndexedMesh, MeshIoError> {
-    let bytes = std::fs::read(path).map_err(|e| MeshIoError::io(path, e))?;
+    let bytes = read_limited(path)?;
     let gltf = gltf::Gltf::from_slice(&bytes)
         .map_err(|e| MeshIoError::format(path, format!("not valid glTF: {e}")))?;
     let buffers = load_buffers(path, &gltf)?;

@@ -90,6 +90,27 @@ pub fn read_mesh(path: &Path) -> Result<IndexedMesh, MeshIoError> {
     }
 }
 
+/// Largest mesh file read: 4 GiB, about 80 million binary STL triangles, whose validation
+/// needs about 20 GB of memory.
+pub const MAX_FILE_BYTES: u64 = 4 << 30;
+
+/// The bytes of a mesh file, refusing files past [`MAX_FILE_BYTES`].
+pub(crate) fn read_limited(path: &Path) -> Result<Vec<u8>, MeshIoError> {
+    let len = std::fs::metadata(path)
+        .map_err(|e| MeshIoError::io(path, e))?
+        .len();
+    if len > MAX_FILE_BYTES {
+        return Err(MeshIoError::format(
+            path,
+            format!(
+                "{len} bytes is more than the {MAX_FILE_BYTES}-byte limit for mesh files \
+                 (its checks would need more memory than a workstation has); decimate it first"
+            ),
+        ));
+    }
+    std::fs::read(path).map_err(|e| MeshIoError::io(path, e))
+}
+
 /// Welds triangle soup by exact position (`-0 = +0`): vertices in order of first use.
 pub(crate) fn weld_soup(corners: impl Iterator<Item = [[f64; 3]; 3]>) -> IndexedMesh {
     let mut index: std::collections::HashMap<[u64; 3], u32> = std::collections::HashMap::new();

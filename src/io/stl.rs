@@ -21,7 +21,7 @@ use glam::DVec3;
 
 use super::atomic::write_atomic;
 pub use super::mesh_format::MeshIoError;
-use super::mesh_format::{to_f32, weld_soup};
+use super::mesh_format::{read_limited, to_f32, weld_soup};
 use crate::mesh::IndexedMesh;
 
 /// Writes `mesh` as binary STL, or ASCII STL if `ascii`, atomically.
@@ -102,7 +102,7 @@ fn ascii_bytes(triangles: &[stl_io::Triangle]) -> Vec<u8> {
 
 /// Reads a binary or ASCII STL file, welding corners by exact position.
 pub fn read_stl(path: &Path) -> Result<IndexedMesh, MeshIoError> {
-    let bytes = std::fs::read(path).map_err(|e| MeshIoError::io(path, e))?;
+    let bytes = read_limited(path)?;
     let declared = (bytes.len() >= 84)
         .then(|| u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64);
     let is_binary_size = declared.is_some_and(|n| bytes.len() as u64 == 84 + 50 * n);
