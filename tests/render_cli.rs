@@ -17,16 +17,23 @@ fn tmp(name: &str) -> PathBuf {
 }
 
 /// A unit-radius sphere seen from 10 units along −y, with one point light at the eye.
+/// Written once per test process: tests run in parallel, and rewriting the file while
+/// another test's render reads it would hand that render a truncated model.
 fn model() -> PathBuf {
-    let p = tmp("sphere.scad");
-    std::fs::write(
-        &p,
-        "sphere(1, $fn = 8);\n\
-         light(type = \"point\", position = [0, -10, 0], power = 1000);\n\
-         camera(eye = [0, -10, 0], center = [0, 0, 0], up = [0, 0, 1], fov = 20);\n",
-    )
-    .unwrap();
-    p
+    static MODEL: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    MODEL
+        .get_or_init(|| {
+            let p = tmp("sphere.scad");
+            std::fs::write(
+                &p,
+                "sphere(1, $fn = 8);\n\
+                 light(type = \"point\", position = [0, -10, 0], power = 1000);\n\
+                 camera(eye = [0, -10, 0], center = [0, 0, 0], up = [0, 0, 1], fov = 20);\n",
+            )
+            .unwrap();
+            p
+        })
+        .clone()
 }
 
 fn run(args: &[&str]) -> (i32, String, String) {
