@@ -677,4 +677,38 @@ mod tests {
         let two = Emitter::from_light(0, &rect(true)).unwrap();
         assert!(two.sample(DVec3::new(0.0, 0.0, -1.0), 0.5, 0.5).is_some());
     }
+
+    #[test]
+    fn studio_key_light_gives_about_pi_at_the_centre() {
+        // The key panel faces the model's centre from distance d = 4r with side a = 1.5r.
+        // Exact on-axis irradiance of a square of radiance L (four corner form factors,
+        // F = (1/2π)[X/√(1+X²)·atan(Y/√(1+X²)) + Y/√(1+Y²)·atan(X/√(1+Y²))], X = Y = a/2d):
+        // E = 4πL·F. The rig's design value π uses the small-panel limit Φ/(πd²), which
+        // the finite panel undershoots by a few percent (X = 0.1875: 3.3 %).
+        let bbox = Aabb3::new(DVec3::splat(-1.0), DVec3::splat(1.0));
+        let rig = studio_rig(&bbox);
+        let e = Emitter::from_light(0, &rig[0]).unwrap();
+        let Emitter::Rectangle {
+            normal, radiance, ..
+        } = &e
+        else {
+            panic!("key light is a rectangle")
+        };
+        let n = 64;
+        let mut sum = 0.0;
+        for i in 0..n {
+            for j in 0..n {
+                let (u, v) = ((i as f64 + 0.5) / n as f64, (j as f64 + 0.5) / n as f64);
+                let ls = e.sample(DVec3::ZERO, u, v).unwrap();
+                sum += ls.radiance.x * ls.wi.dot(-*normal) / ls.pdf;
+            }
+        }
+        let est = sum / (n * n) as f64;
+        let x: f64 = 1.5 / 8.0;
+        let s1 = (1.0 + x * x).sqrt();
+        let f = (x / s1 * (x / s1).atan()) / PI;
+        let exact = 4.0 * PI * radiance.x * f;
+        assert!((est - exact).abs() < 0.01 * exact, "{est} vs {exact}");
+        assert!((exact - PI).abs() < 0.05 * PI, "{exact}");
+    }
 }
