@@ -1,13 +1,430 @@
 //! Fabrication meshes: the exact solid turned into a closed, edge-manifold, outward-oriented
 //! triangle mesh, and the checks every mesh passes before it is written.
 //!
-//! Sources: surface nets (Gibson 1998, via the fast-surface-nets crate), dual contouring with
-//! QEF vertex placement (Ju, Losasso, Schaefer & Warren, "Dual Contouring of Hermite Data",
-//! 2002; Schaefer & Warren for rank-deficient QEFs and manifold vertex splitting).
+//! The pipeline of [`mesh_solid`]:
+//! 1. **Grid** ([`grid`]): cell size = tolerance (default 1/500 of the box diagonal), with
+//!    the reasons there; a grid past 2²⁰ cells per axis, or a surface estimated past
+//!    [`MeshOptions::max_triangles`], is an error with advice.
+//! 2. **Sparse sampling** ([`sparse`]): an octree over chunks of 32³ cells skips boxes the
+//!    interval bound proves empty or full; surviving chunks are sampled in parallel (rayon)
+//!    with the pruned tape of their box, block by block, so the work grows with the
+//!    surface's area (about 4× per halving of the tolerance).
+//! 3. **Surface nets** ([`nets`], fast-surface-nets per chunk, padding rule respected):
+//!    which cells hold surface and which grid edges carry a quad; quads name their
+//!    vertices by global keys, so chunk seams weld by key into one mesh.
+//! 4. **Sheets** ([`topology`]): a cell with several sheets of surface gets one vertex per
+//!    sheet (ambiguous faces resolved one fixed way, shared by both cells), so two sheets are
+//!    never glued through one vertex: touching boxes and tangent spheres stay separate
+//!    shells, and every edge of the mesh has exactly two triangles.
+//! 5. **Exact refinement** ([`refine`], [`qef`]): each quad's edge crossing and normal come
+//!    from the tracer's intervals along the edge; each sheet vertex is the QEF minimiser of
+//!    its crossings (Schaefer–Warren truncated pseudo-inverse) clamped to its cell, so
+//!    corners, rims and boolean edges stay sharp; quads split along the diagonal nearer the
+//!    surface.
+//! 6. **Thin features**: a same-sign grid edge whose samples' Lipschitz bound allows a zero
+//!    is traced exactly; crossings found there are thin features the grid misses, reported
+//!    with their location.
+//! 7. **Deviation** ([`deviation`]): distance from vertices and triangle centroids to the
+//!    exact surface, by the tracer.
+//!
+//! Sources: surface nets (Gibson 1998, via the fast-surface-nets crate), dual contouring
+//! with QEF vertex placement (Ju, Losasso, Schaefer & Warren, "Dual Contouring of Hermite
+//! Data", 2002; Schaefer & Warren for rank-deficient QEFs), vertex splitting per sheet
+//! (Nielson 2004; Schaefer, Ju & Warren, "Manifold Dual Contouring", 2007), interval
+//! pruning (Keeter 2020).
 //!
 //! Knows the lowered tree, `trace` and `sdf`; knows nothing of the language or of file
 //! formats (those are in `io`).
 
+pub mod deviation;
+pub mod grid;
 mod indexed;
+pub mod nets;
+pub mod qef;
+pub mod refine;
+pub mod sparse;
+pub mod topology;
 
+pub use deviation::Deviation;
 pub use indexed::{IndexedMesh, Part};
+
+use glam::DVec3;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicU64, Ordering};
+use thiserror::Error;
+
+use crate::csg::LoweredTree;
+use crate::sdf::DistanceField;
+use crate::trace::{Intervals, Ray, TraceError, Tracer};
+use grid::{CHUNK, Grid, edge_key};
+use nets::{RawQuad, VertexSeed};
+use refine::EdgeCrossing;
+use topology::SheetTable;
+
+/// How to mesh.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshOptions {
+    /// The wanted accuracy in model units (the grid's cell size); `None`: 1/500 of the
+    /// diagonal of the model's bounding box.
+    pub tolerance: Option<f64>,
+    /// Refuse, with advice, a surface estimated to need more triangles than this.
+    pub max_triangles: u64,
+    /// Measure the deviation from the exact surface (two rays per vertex and triangle).
+    pub measure_deviation: bool,
+}
+
+impl Default for MeshOptions {
+    fn default() -> MeshOptions {
+        MeshOptions {
+            tolerance: None,
+            max_triangles: 60_000_000,
+            measure_deviation: true,
+        }
+    }
+}
+
+/// Thin features the grid misses: same-sign grid edges the exact surface crosses twice.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ThinFeatures {
+    /// Grid edges found crossing a thin feature.
+    pub count: u64,
+    /// The first few (in grid order): midpoint of the solid or gap crossed, and its width
+    /// along the edge.
+    pub examples: Vec<([f64; 3], f64)>,
+}
+
+/// A mesh and what it cost and achieved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshOutput {
+    pub mesh: IndexedMesh,
+    /// The tolerance used (model units).
+    pub tolerance: f64,
+    /// The grid's cell size (equal to the tolerance).
+    pub cell_size: f64,
+    /// Cells per axis of the (mostly unsampled) grid.
+    pub grid_cells: [u64; 3],
+    /// Grid points where the field was evaluated.
+    pub cells_sampled: u64,
+    /// Chunks the octree could not prove empty or full.
+    pub surface_chunks: u64,
+    /// Grid edges traced exactly (crossings, thin-feature checks).
+    pub edges_traced: u64,
+    /// Cells holding more than one sheet (their vertex was split).
+    pub split_cells: u64,
+    /// Crossings found by bisection of the field because the tracer found none.
+    pub bisected: u64,
+    pub thin_features: ThinFeatures,
+    /// `None` when not measured.
+    pub deviation: Option<Deviation>,
+}
+
+/// Why a model cannot be meshed.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum MeshError {
+    #[error("the model is empty")]
+    Empty,
+    #[error("the model is 2D (shapes not under an extrusion): there is no solid to mesh")]
+    TwoDimensional,
+    #[error("the tolerance must be a positive number, got {0}")]
+    BadTolerance(f64),
+    #[error(
+        "a tolerance of {tolerance} needs {cells_per_axis:.0} cells along the longest axis (at most {max}); use --tolerance {advice:.3e} or coarser"
+    )]
+    GridTooLarge {
+        tolerance: f64,
+        cells_per_axis: f64,
+        max: u64,
+        advice: f64,
+    },
+    #[error(
+        "a tolerance of {tolerance} needs about {estimate} triangles (limit {limit}); use --tolerance {advice:.3e} or coarser"
+    )]
+    TooManyTriangles {
+        tolerance: f64,
+        estimate: u64,
+        limit: u64,
+        advice: f64,
+    },
+    #[error("{0}")]
+    Trace(#[from] TraceError),
+}
+
+/// Meshes the solid of `tree` (see the module docs).
+pub fn mesh_solid(tree: &LoweredTree, options: &MeshOptions) -> Result<MeshOutput, MeshError> {
+    mesh_solid_with_progress(tree, options, &|_, _| {})
+}
+
+/// [`mesh_solid`], calling `progress(stage, count)` as chunks and vertices are done.
+pub fn mesh_solid_with_progress(
+    tree: &LoweredTree,
+    options: &MeshOptions,
+    progress: &(dyn Fn(&str, u64) + Sync),
+) -> Result<MeshOutput, MeshError> {
+    if tree.dimension() == 2 {
+        return Err(MeshError::TwoDimensional);
+    }
+    let Some(bbox) = tree
+        .bbox()
+        .filter(|b| !b.is_empty() && tree.solid_root().is_some())
+    else {
+        return Err(MeshError::Empty);
+    };
+    let diagonal = bbox.size().length();
+    let tolerance = options.tolerance.unwrap_or(diagonal / 500.0);
+    if !(tolerance > 0.0 && tolerance.is_finite()) {
+        return Err(MeshError::BadTolerance(tolerance));
+    }
+    let tracer = Tracer::new(tree)?;
+    let field = DistanceField::new(tree);
+    let grid = Grid::new(&bbox, tolerance).map_err(|e| MeshError::GridTooLarge {
+        tolerance,
+        cells_per_axis: e.cells_per_axis,
+        max: grid::MAX_CELLS_PER_AXIS,
+        advice: tolerance * e.cells_per_axis / grid::MAX_CELLS_PER_AXIS as f64 * 1.01,
+    })?;
+    let chunks = sparse::surface_chunks(&grid, field.tape());
+    // A surface crossing a chunk makes about 2·C² triangles per chunk it passes.
+    let estimate = chunks.len() as u64 * 2 * (CHUNK as u64).pow(2);
+    if estimate > options.max_triangles {
+        return Err(MeshError::TooManyTriangles {
+            tolerance,
+            estimate,
+            limit: options.max_triangles,
+            advice: tolerance * (estimate as f64 / options.max_triangles as f64).sqrt() * 1.01,
+        });
+    }
+    let table = SheetTable::new();
+    let done = AtomicU64::new(0);
+    let per_chunk: Vec<ChunkResult> = chunks
+        .par_iter()
+        .map(|chunk| {
+            let r = mesh_chunk(&grid, chunk, &table, &tracer, &field);
+            progress("chunks", done.fetch_add(1, Ordering::Relaxed) + 1);
+            r
+        })
+        .collect();
+    assemble(
+        &grid,
+        &table,
+        &tracer,
+        &field,
+        options,
+        tolerance,
+        chunks.len(),
+        per_chunk,
+        tree,
+    )
+}
+
+struct ChunkResult {
+    quads: Vec<RawQuad>,
+    crossings: Vec<EdgeCrossing>,
+    seeds: Vec<VertexSeed>,
+    evaluated: u64,
+    traced: u64,
+    bisected: u64,
+    thin: Vec<([f64; 3], f64)>,
+}
+
+fn mesh_chunk(
+    grid: &Grid,
+    chunk: &sparse::SurfaceChunk<'_>,
+    table: &SheetTable,
+    tracer: &Tracer<'_>,
+    field: &DistanceField,
+) -> ChunkResult {
+    let samples = sparse::sample_chunk(grid, chunk);
+    let (quads, seeds) = nets::chunk_quads(chunk.coord, &samples, table);
+    let mut bisected = 0;
+    let crossings: Vec<EdgeCrossing> = quads
+        .iter()
+        .map(|q| {
+            let mut end = q.start;
+            end[q.axis] += 1;
+            let c = refine::edge_crossing(
+                tracer,
+                field,
+                grid.point(q.start),
+                grid.point(end),
+                q.start_inside,
+            );
+            bisected += c.leaf.is_none() as u64;
+            c
+        })
+        .collect();
+    let candidates = nets::thin_candidates(&samples, chunk.coord, grid.h);
+    let mut thin = Vec::new();
+    let mut out = Intervals::new();
+    for &(start, axis) in &candidates {
+        let a = grid.point(start);
+        let mut e = start;
+        e[axis] += 1;
+        let ray = Ray::new(a, grid.point(e) - a);
+        tracer.intervals(&ray, 0.0, 1.0, &mut out);
+        for iv in &out {
+            if !iv.enter.is_clipped() && !iv.exit.is_clipped() {
+                let mid = ray.at(0.5 * (iv.enter.t + iv.exit.t));
+                thin.push((mid.to_array(), iv.len() * grid.h));
+            }
+        }
+        // A gap: the segment starts and ends inside but leaves the solid between.
+        if out.len() >= 2 {
+            for w in out.windows(2) {
+                let mid = ray.at(0.5 * (w[0].exit.t + w[1].enter.t));
+                thin.push((mid.to_array(), (w[1].enter.t - w[0].exit.t) * grid.h));
+            }
+        }
+    }
+    let traced = (candidates.len() + crossings.len()) as u64;
+    ChunkResult {
+        quads,
+        crossings,
+        seeds,
+        evaluated: samples.evaluated,
+        traced,
+        bisected,
+        thin,
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn assemble(
+    grid: &Grid,
+    table: &SheetTable,
+    tracer: &Tracer<'_>,
+    field: &DistanceField,
+    options: &MeshOptions,
+    tolerance: f64,
+    surface_chunks: usize,
+    per_chunk: Vec<ChunkResult>,
+    tree: &LoweredTree,
+) -> Result<MeshOutput, MeshError> {
+    let mut quads = Vec::new();
+    let mut crossings = Vec::new();
+    let mut seeds = Vec::new();
+    let (mut evaluated, mut traced, mut bisected) = (0, 0, 0);
+    let mut thin = ThinFeatures::default();
+    for r in per_chunk {
+        quads.extend(r.quads);
+        crossings.extend(r.crossings);
+        seeds.extend(r.seeds);
+        evaluated += r.evaluated;
+        traced += r.traced;
+        bisected += r.bisected;
+        thin.count += r.thin.len() as u64;
+        for t in r.thin {
+            if thin.examples.len() < 16 {
+                thin.examples.push(t);
+            }
+        }
+    }
+    if quads.is_empty() {
+        return Err(MeshError::Empty);
+    }
+    let mut edges: Vec<(u64, u32)> = quads
+        .iter()
+        .enumerate()
+        .map(|(i, q)| (edge_key(q.start, q.axis), i as u32))
+        .collect();
+    edges.sort_unstable();
+    seeds.sort_unstable();
+    seeds.dedup_by_key(|s| s.0);
+    let split_cells = {
+        let mut cells: Vec<u64> = seeds.iter().map(|s| s.0 >> 2).collect();
+        let all = cells.len();
+        cells.dedup();
+        (all - cells.len()) as u64
+    };
+    let positions: Vec<DVec3> = seeds
+        .par_iter()
+        .map(|&(key, config)| {
+            refine::place_vertex(grid, table, key, config, &edges, &crossings, tracer, field)
+        })
+        .collect();
+    let index = |key: u64| -> u32 {
+        seeds
+            .binary_search_by_key(&key, |s| s.0)
+            .map(|i| i as u32)
+            .unwrap_or(u32::MAX)
+    };
+    let tris: Vec<([[u32; 3]; 2], u32)> = quads
+        .par_iter()
+        .zip(crossings.par_iter())
+        .map(|(q, c)| {
+            let ring = q.ring.map(index);
+            let colour = c.leaf.map_or(u32::MAX, |l| l.0);
+            (refine::split_quad(ring, &positions, field), colour)
+        })
+        .collect();
+    let mesh = build_mesh(&positions, &tris, tree);
+    let deviation = options.measure_deviation.then(|| {
+        let p: Vec<DVec3> = mesh
+            .positions
+            .iter()
+            .map(|&p| DVec3::from_array(p))
+            .collect();
+        deviation::measure(tracer, field, &p, &mesh.triangles, grid.h)
+    });
+    Ok(MeshOutput {
+        mesh,
+        tolerance,
+        cell_size: grid.h,
+        grid_cells: grid.cells(),
+        cells_sampled: evaluated,
+        surface_chunks: surface_chunks as u64,
+        edges_traced: traced,
+        split_cells,
+        bisected,
+        thin_features: thin,
+        deviation,
+    })
+}
+
+/// The indexed mesh, triangles grouped by the colour of the primitive their quad's crossing
+/// lies on (one [`Part`] per colour, in order of first appearance).
+fn build_mesh(
+    positions: &[DVec3],
+    tris: &[([[u32; 3]; 2], u32)],
+    tree: &LoweredTree,
+) -> IndexedMesh {
+    let colour_of = |leaf: u32| -> Option<[f64; 4]> {
+        if leaf == u32::MAX {
+            None
+        } else {
+            tree.leaves.get(leaf as usize).and_then(|l| l.color)
+        }
+    };
+    let mut palette: Vec<Option<[f64; 4]>> = Vec::new();
+    let mut keyed: Vec<(usize, [u32; 3])> = Vec::with_capacity(tris.len() * 2);
+    for (pair, leaf) in tris {
+        let c = colour_of(*leaf);
+        let k = match palette.iter().position(|p| *p == c) {
+            Some(k) => k,
+            None => {
+                palette.push(c);
+                palette.len() - 1
+            }
+        };
+        keyed.push((k, pair[0]));
+        keyed.push((k, pair[1]));
+    }
+    keyed.sort_by_key(|t| t.0);
+    let mut parts = Vec::new();
+    if palette.iter().any(|c| c.is_some()) {
+        let mut first = 0;
+        for (k, colour) in palette.iter().enumerate() {
+            let n = keyed.iter().filter(|t| t.0 == k).count();
+            parts.push(Part {
+                color: *colour,
+                first_triangle: first,
+                triangle_count: n,
+            });
+            first += n;
+        }
+    }
+    IndexedMesh {
+        positions: positions.iter().map(|p| p.to_array()).collect(),
+        triangles: keyed.into_iter().map(|t| t.1).collect(),
+        parts,
+    }
+}

@@ -62,7 +62,10 @@ pub enum LightShape {
         two_sided: bool,
     },
     /// A sphere emitting outward.
-    Sphere { center: DVec3, radius: f64 },
+    Sphere {
+        center: DVec3,
+        radius: f64,
+    },
 }
 
 #[derive(Debug, Clone, PartialEq)]

@@ -1,0 +1,103 @@
+//! How far the mesh is from the exact surface: at every vertex and at the centroid of every
+//! triangle, the distance to the nearest exact surface point found along two lines through
+//! the point (the field's gradient, which points at the nearest surface point where the
+//! field is an exact distance, and the triangle's normal), by the tracer. A surface point
+//! found at distance d proves the true distance is at most d, so the reported maximum is an
+//! upper bound over the points measured; the field's `|f|` (a lower bound) never exceeds it.
+//! Knows the tracer and the field; nothing of files.
+
+use glam::DVec3;
+use rayon::prelude::*;
+
+use super::refine::gradient;
+use crate::sdf::DistanceField;
+use crate::trace::{Intervals, Ray, Tracer};
+
+/// The measured deviation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Deviation {
+    /// Largest distance found (model units).
+    pub max: f64,
+    /// Where.
+    pub at: [f64; 3],
+    /// Mean over the points measured.
+    pub mean: f64,
+    /// Points measured.
+    pub points: u64,
+}
+
+/// Distance from `p` to the surface along the line `p + t·dir`, |t| ≤ reach (`reach` if
+/// none is found).
+fn along(tracer: &Tracer<'_>, p: DVec3, dir: DVec3, reach: f64) -> f64 {
+    if dir == DVec3::ZERO {
+        return reach;
+    }
+    let ray = Ray::new(p, dir);
+    let mut out = Intervals::new();
+    tracer.intervals(&ray, -reach, reach, &mut out);
+    let mut best = reach;
+    for iv in &out {
+        for c in [iv.enter, iv.exit] {
+            if !c.is_clipped() {
+                best = best.min(c.t.abs());
+            }
+        }
+    }
+    best
+}
+
+fn distance(tracer: &Tracer<'_>, field: &DistanceField, p: DVec3, n: DVec3, h: f64) -> f64 {
+    let reach = 4.0 * h;
+    let g = gradient(field, p, h);
+    along(tracer, p, g, reach).min(along(tracer, p, n, reach))
+}
+
+/// Measures the deviation of the mesh (`positions`, `triangles`) from the exact surface.
+pub fn measure(
+    tracer: &Tracer<'_>,
+    field: &DistanceField,
+    positions: &[DVec3],
+    triangles: &[[u32; 3]],
+    h: f64,
+) -> Deviation {
+    // Vertex normals: the area-weighted sum of their triangles' normals.
+    let mut vn = vec![DVec3::ZERO; positions.len()];
+    for t in triangles {
+        let [a, b, c] = t.map(|i| positions[i as usize]);
+        let n = (b - a).cross(c - a);
+        for &i in t {
+            vn[i as usize] += n;
+        }
+    }
+    let vertex_points = positions
+        .par_iter()
+        .zip(vn.par_iter())
+        .map(|(&p, n)| (distance(tracer, field, p, n.normalize_or_zero(), h), p));
+    let tri_points = triangles.par_iter().map(|t| {
+        let [a, b, c] = t.map(|i| positions[i as usize]);
+        let p = (a + b + c) / 3.0;
+        let n = (b - a).cross(c - a).normalize_or_zero();
+        (distance(tracer, field, p, n, h), p)
+    });
+    let all: Vec<(f64, DVec3)> = vertex_points.chain(tri_points).collect();
+    let mut max = 0.0;
+    let mut at = DVec3::ZERO;
+    let mut sum = 0.0;
+    for &(d, p) in &all {
+        sum += d;
+        if d > max {
+            max = d;
+            at = p;
+        }
+    }
+    Deviation {
+        max,
+        at: at.to_array(),
+        mean: if all.is_empty() {
+            0.0
+        } else {
+            sum / all.len() as f64
+        },
+        points: all.len() as u64,
+    }
+}

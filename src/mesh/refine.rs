@@ -1,0 +1,180 @@
+//! Refinement on the exact surface: where each grid edge crosses the surface and the exact
+//! normal there (the tracer's intervals along the edge, not an interpolation of samples),
+//! each sheet vertex placed by its cell's QEF and clamped to the cell, and each quad split
+//! into the two triangles that follow the surface best.
+//!
+//! Knows the tracer and the distance field; nothing of file formats.
+
+use glam::DVec3;
+
+use super::grid::{Grid, edge_key, key_point};
+use super::qef::Qef;
+use super::topology::{SheetTable, edge_corners};
+use crate::csg::lowered::LeafId;
+use crate::sdf::DistanceField;
+use crate::trace::{Intervals, Ray, Tracer};
+
+/// Where a grid edge crosses the surface.
+#[derive(Debug, Clone, Copy)]
+pub struct EdgeCrossing {
+    pub point: DVec3,
+    /// Unit outward normal.
+    pub normal: DVec3,
+    /// The primitive crossed (`None` when found by bisection of the field).
+    pub leaf: Option<LeafId>,
+}
+
+/// The crossing of the segment `a → b` whose start is inside (`a_inside`) or outside: the
+/// first exit (or entry) the tracer finds; by bisection of the field if the tracer finds
+/// none (a tangency the two disagree on by rounding).
+pub fn edge_crossing(
+    tracer: &Tracer<'_>,
+    field: &DistanceField,
+    a: DVec3,
+    b: DVec3,
+    a_inside: bool,
+) -> EdgeCrossing {
+    let ray = Ray::new(a, b - a);
+    let mut out = Intervals::new();
+    tracer.intervals(&ray, 0.0, 1.0, &mut out);
+    let mut found = None;
+    for iv in &out {
+        let c = if a_inside { iv.exit } else { iv.enter };
+        if !c.is_clipped() && (0.0..=1.0).contains(&c.t) {
+            found = Some(c);
+            break;
+        }
+    }
+    match found {
+        Some(c) if c.normal != DVec3::ZERO => EdgeCrossing {
+            point: ray.at(c.t),
+            normal: c.normal,
+            leaf: Some(c.leaf),
+        },
+        _ => bisect(field, a, b, a_inside),
+    }
+}
+
+fn bisect(field: &DistanceField, a: DVec3, b: DVec3, a_inside: bool) -> EdgeCrossing {
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if (field.distance(a.lerp(b, mid)) < 0.0) == a_inside {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let point = a.lerp(b, 0.5 * (lo + hi));
+    EdgeCrossing {
+        point,
+        normal: gradient(field, point, (b - a).length()),
+        leaf: None,
+    }
+}
+
+/// The unit gradient of the field by central differences of step `1e-4·h`.
+pub fn gradient(field: &DistanceField, p: DVec3, h: f64) -> DVec3 {
+    let e = 1e-4 * h;
+    let d = |v: DVec3| field.distance(p + v * e) - field.distance(p - v * e);
+    DVec3::new(d(DVec3::X), d(DVec3::Y), d(DVec3::Z)).normalize_or_zero()
+}
+
+/// Finds a quad's crossing by edge key in a list sorted by key.
+pub fn lookup(sorted: &[(u64, u32)], key: u64) -> Option<u32> {
+    sorted
+        .binary_search_by_key(&key, |&(k, _)| k)
+        .ok()
+        .map(|i| sorted[i].1)
+}
+
+/// The position of the vertex `key` (cell and sheet) of a cell with corner configuration
+/// `config`: the QEF minimiser of its sheet's crossings, clamped to the cell.
+#[allow(clippy::too_many_arguments)]
+pub fn place_vertex(
+    grid: &Grid,
+    table: &SheetTable,
+    key: u64,
+    config: u8,
+    edges: &[(u64, u32)],
+    crossings: &[EdgeCrossing],
+    tracer: &Tracer<'_>,
+    field: &DistanceField,
+) -> DVec3 {
+    let cell = key_point(key >> 2);
+    let sheet = (key & 3) as u8;
+    let mut qef = Qef::default();
+    for e in table.edges_of(config, sheet) {
+        let (s, t) = edge_corners(e);
+        let start = [0, 1, 2].map(|a| cell[a] + (s >> a & 1) as i64);
+        let axis = e / 4;
+        let c = match lookup(edges, edge_key(start, axis)) {
+            Some(i) => crossings[i as usize],
+            None => {
+                let end = [0, 1, 2].map(|a| cell[a] + (t >> a & 1) as i64);
+                edge_crossing(
+                    tracer,
+                    field,
+                    grid.point(start),
+                    grid.point(end),
+                    config >> s & 1 == 1,
+                )
+            }
+        };
+        qef.add(c.point, c.normal);
+    }
+    let lo = grid.point(cell);
+    let hi = lo + DVec3::splat(grid.h);
+    qef.solve().clamp(lo, hi)
+}
+
+/// Splits the quad `ring` (counter-clockwise from outside) along the diagonal that keeps
+/// both triangles non-degenerate and unfolded, preferring the one whose midpoint is nearer
+/// the exact surface (a diagonal along a sharp edge lies on it), then the shorter.
+pub fn split_quad(ring: [u32; 4], pos: &[DVec3], field: &DistanceField) -> [[u32; 3]; 2] {
+    let p = ring.map(|i| pos[i as usize]);
+    let options = [
+        (
+            [ring[0], ring[1], ring[2]],
+            [ring[0], ring[2], ring[3]],
+            (p[0], p[2]),
+            [0, 1, 2, 3],
+        ),
+        (
+            [ring[0], ring[1], ring[3]],
+            [ring[1], ring[2], ring[3]],
+            (p[1], p[3]),
+            [0, 1, 3, 2],
+        ),
+    ];
+    let score = |k: usize| -> (u8, f64, f64) {
+        let (_, _, (a, b), _) = options[k];
+        let [i, j, m, n] = if k == 0 { [0, 1, 2, 3] } else { [1, 2, 3, 0] };
+        // Triangles (i, j, m) and (i, m, n) in ring order.
+        let n1 = (p[j] - p[i]).cross(p[m] - p[i]);
+        let n2 = (p[m] - p[i]).cross(p[n] - p[i]);
+        let scale = (a - b).length_squared().max(1e-300);
+        let degenerate = n1.length() <= 1e-12 * scale || n2.length() <= 1e-12 * scale;
+        let folded = n1.dot(n2) <= 0.0;
+        let bad = degenerate as u8 * 2 + folded as u8;
+        (
+            bad,
+            field.distance(0.5 * (a + b)).abs(),
+            (a - b).length_squared(),
+        )
+    };
+    let (s0, s1) = (score(0), score(1));
+    let pick = if (s1.0, s1.1, s1.2) < (s0.0, s0.1, s0.2) {
+        1
+    } else {
+        0
+    };
+    // Guard against equal scores within rounding: prefer by distance with a tolerance.
+    let pick = if s0.0 == s1.0 && (s0.1 - s1.1).abs() <= 1e-12 * (s0.1 + s1.1 + 1e-300).max(0.0) {
+        if s1.2 < s0.2 { 1 } else { 0 }
+    } else {
+        pick
+    };
+    let (t1, t2, _, _) = options[pick];
+    [t1, t2]
+}
