@@ -46,10 +46,20 @@ fn along(tracer: &Tracer<'_>, p: DVec3, dir: DVec3, reach: f64) -> f64 {
     best
 }
 
+/// An upper bound on the distance from `p` to the surface: along the mesh normal first, and
+/// along the field's gradient when that is not already within twice the field's lower
+/// bound. A point where the field is 0 and neither line finds a crossing (two solids
+/// touching along it, merged by the regularized booleans on both lines) counts as on the
+/// surface.
 fn distance(tracer: &Tracer<'_>, field: &DistanceField, p: DVec3, n: DVec3, h: f64) -> f64 {
     let reach = 4.0 * h;
-    let g = gradient(field, p, h);
-    along(tracer, p, g, reach).min(along(tracer, p, n, reach))
+    let f = field.distance(p).abs();
+    let d = along(tracer, p, n, reach);
+    if d <= 2.0 * f + 1e-12 * h {
+        return d;
+    }
+    let d = d.min(along(tracer, p, gradient(field, p, h), reach));
+    if d >= reach && f <= 1e-12 * h { f } else { d }
 }
 
 /// Measures the deviation of the mesh (`positions`, `triangles`) from the exact surface.

@@ -36,6 +36,7 @@
 //! Knows the lowered tree, `trace` and `sdf`; knows nothing of the language or of file
 //! formats (those are in `io`).
 
+mod chunk;
 pub mod deviation;
 pub mod grid;
 mod indexed;
@@ -55,10 +56,9 @@ use thiserror::Error;
 
 use crate::csg::LoweredTree;
 use crate::sdf::DistanceField;
-use crate::trace::{Intervals, Ray, TraceError, Tracer};
+use crate::trace::{TraceError, Tracer};
+use chunk::ChunkResult;
 use grid::{CHUNK, Grid, edge_key};
-use nets::{RawQuad, VertexSeed};
-use refine::EdgeCrossing;
 use topology::SheetTable;
 
 /// How to mesh.
@@ -116,6 +116,8 @@ pub struct MeshOutput {
     pub thin_features: ThinFeatures,
     /// `None` when not measured.
     pub deviation: Option<Deviation>,
+    /// Wall-clock seconds of each stage, in order.
+    pub stage_seconds: Vec<(&'static str, f64)>,
 }
 
 /// Why a model cannot be meshed.
@@ -182,7 +184,9 @@ pub fn mesh_solid_with_progress(
         max: grid::MAX_CELLS_PER_AXIS,
         advice: tolerance * e.cells_per_axis / grid::MAX_CELLS_PER_AXIS as f64 * 1.01,
     })?;
+    let mut clock = Stages::new();
     let chunks = sparse::surface_chunks(&grid, field.tape());
+    clock.lap("octree");
     // A surface crossing a chunk makes about 2·C² triangles per chunk it passes.
     let estimate = chunks.len() as u64 * 2 * (CHUNK as u64).pow(2);
     if estimate > options.max_triangles {
@@ -195,110 +199,92 @@ pub fn mesh_solid_with_progress(
     }
     let table = SheetTable::new();
     let done = AtomicU64::new(0);
-    let per_chunk: Vec<ChunkResult> = chunks
+    let mut per_chunk: Vec<ChunkResult> = chunks
         .par_iter()
         .map(|chunk| {
-            let r = mesh_chunk(&grid, chunk, &table, &tracer, &field);
+            let r = chunk::mesh_chunk(&grid, chunk, &table, &tracer, &field, &[]);
             progress("chunks", done.fetch_add(1, Ordering::Relaxed) + 1);
             r
         })
         .collect();
-    assemble(
-        &grid,
-        &table,
-        &tracer,
-        &field,
-        options,
-        tolerance,
-        chunks.len(),
-        per_chunk,
-        tree,
-    )
-}
-
-struct ChunkResult {
-    quads: Vec<RawQuad>,
-    crossings: Vec<EdgeCrossing>,
-    seeds: Vec<VertexSeed>,
-    evaluated: u64,
-    traced: u64,
-    bisected: u64,
-    thin: Vec<([f64; 3], f64)>,
-}
-
-fn mesh_chunk(
-    grid: &Grid,
-    chunk: &sparse::SurfaceChunk<'_>,
-    table: &SheetTable,
-    tracer: &Tracer<'_>,
-    field: &DistanceField,
-) -> ChunkResult {
-    let samples = sparse::sample_chunk(grid, chunk);
-    let (quads, seeds) = nets::chunk_quads(chunk.coord, &samples, table);
-    let mut bisected = 0;
-    let crossings: Vec<EdgeCrossing> = quads
+    // Gaps thinner than a cell between inside samples: mesh the chunks that see the
+    // flipped samples again, with the flips.
+    let mut flips: Vec<u64> = per_chunk
         .iter()
-        .map(|q| {
-            let mut end = q.start;
-            end[q.axis] += 1;
-            let c = refine::edge_crossing(
-                tracer,
-                field,
-                grid.point(q.start),
-                grid.point(end),
-                q.start_inside,
-            );
-            bisected += c.leaf.is_none() as u64;
-            c
-        })
+        .flat_map(|r| r.flips.iter().copied())
         .collect();
-    let candidates = nets::thin_candidates(&samples, chunk.coord, grid.h);
-    let mut thin = Vec::new();
-    let mut out = Intervals::new();
-    for &(start, axis) in &candidates {
-        let a = grid.point(start);
-        let mut e = start;
-        e[axis] += 1;
-        let ray = Ray::new(a, grid.point(e) - a);
-        tracer.intervals(&ray, 0.0, 1.0, &mut out);
-        for iv in &out {
-            if !iv.enter.is_clipped() && !iv.exit.is_clipped() {
-                let mid = ray.at(0.5 * (iv.enter.t + iv.exit.t));
-                thin.push((mid.to_array(), iv.len() * grid.h));
-            }
-        }
-        // A gap: the segment starts and ends inside but leaves the solid between.
-        if out.len() >= 2 {
-            for w in out.windows(2) {
-                let mid = ray.at(0.5 * (w[0].exit.t + w[1].enter.t));
-                thin.push((mid.to_array(), (w[1].enter.t - w[0].exit.t) * grid.h));
-            }
+    flips.sort_unstable();
+    flips.dedup();
+    if !flips.is_empty() {
+        let redo: Vec<(usize, ChunkResult)> = chunks
+            .par_iter()
+            .enumerate()
+            .filter(|(_, c)| chunk::sees_any(c.coord, &flips))
+            .map(|(i, c)| {
+                (
+                    i,
+                    chunk::mesh_chunk(&grid, c, &table, &tracer, &field, &flips),
+                )
+            })
+            .collect();
+        for (i, mut r) in redo {
+            let first = &per_chunk[i];
+            r.thin = first.thin.clone();
+            r.evaluated += first.evaluated;
+            r.traced += first.traced;
+            per_chunk[i] = r;
         }
     }
-    let traced = (candidates.len() + crossings.len()) as u64;
-    ChunkResult {
-        quads,
-        crossings,
-        seeds,
-        evaluated: samples.evaluated,
-        traced,
-        bisected,
-        thin,
+    clock.lap("chunks");
+    let context = Context {
+        grid: &grid,
+        table: &table,
+        tracer: &tracer,
+        field: &field,
+        tree,
+    };
+    assemble(&context, options, tolerance, chunks.len(), per_chunk, clock)
+}
+
+/// Wall-clock time per stage.
+struct Stages {
+    last: std::time::Instant,
+    laps: Vec<(&'static str, f64)>,
+}
+
+impl Stages {
+    fn new() -> Stages {
+        Stages {
+            last: std::time::Instant::now(),
+            laps: Vec::new(),
+        }
+    }
+
+    fn lap(&mut self, name: &'static str) {
+        let now = std::time::Instant::now();
+        self.laps.push((name, (now - self.last).as_secs_f64()));
+        self.last = now;
     }
 }
 
-#[allow(clippy::too_many_arguments)]
+/// What every stage after sampling reads.
+struct Context<'a, 't> {
+    grid: &'a Grid,
+    table: &'a SheetTable,
+    tracer: &'a Tracer<'t>,
+    field: &'a DistanceField,
+    tree: &'a LoweredTree,
+}
+
 fn assemble(
-    grid: &Grid,
-    table: &SheetTable,
-    tracer: &Tracer<'_>,
-    field: &DistanceField,
+    cx: &Context<'_, '_>,
     options: &MeshOptions,
     tolerance: f64,
     surface_chunks: usize,
     per_chunk: Vec<ChunkResult>,
-    tree: &LoweredTree,
+    mut clock: Stages,
 ) -> Result<MeshOutput, MeshError> {
+    let (grid, table, tracer, field, tree) = (cx.grid, cx.table, cx.tracer, cx.field, cx.tree);
     let mut quads = Vec::new();
     let mut crossings = Vec::new();
     let mut seeds = Vec::new();
@@ -357,6 +343,7 @@ fn assemble(
         })
         .collect();
     let mesh = build_mesh(&positions, &tris, tree);
+    clock.lap("refine");
     let deviation = options.measure_deviation.then(|| {
         let p: Vec<DVec3> = mesh
             .positions
@@ -365,6 +352,7 @@ fn assemble(
             .collect();
         deviation::measure(tracer, field, &p, &mesh.triangles, grid.h)
     });
+    clock.lap("deviation");
     Ok(MeshOutput {
         mesh,
         tolerance,
@@ -377,6 +365,7 @@ fn assemble(
         bisected,
         thin_features: thin,
         deviation,
+        stage_seconds: clock.laps,
     })
 }
 

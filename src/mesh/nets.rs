@@ -145,7 +145,11 @@ pub fn quad_edge_key(q: &RawQuad) -> u64 {
 /// Same-sign edges starting in the chunk's own cells (global samples `coord·C ..
 /// coord·C + C − 1`) on which the field's Lipschitz bound allows a zero: `|f(a)| + |f(b)|
 /// ≤ h`. The exact tracer decides whether a thin feature crosses them.
-pub fn thin_candidates(samples: &ChunkSamples, coord: [u32; 3], h: f64) -> Vec<([i64; 3], usize)> {
+pub fn thin_candidates(
+    samples: &ChunkSamples,
+    coord: [u32; 3],
+    h: f64,
+) -> Vec<([i64; 3], usize, f64, f64)> {
     let mut out = Vec::new();
     let limit = h * (1.0 + 1e-9);
     for k in 1..SIDE - 1 {
@@ -162,7 +166,7 @@ pub fn thin_candidates(samples: &ChunkSamples, coord: [u32; 3], h: f64) -> Vec<(
                     e[a] += 1;
                     let vb = samples.values[linear(e)];
                     if (va < 0.0) == (vb < 0.0) && va.abs() + vb.abs() <= limit {
-                        out.push((global_sample(coord, s), a));
+                        out.push((global_sample(coord, s), a, va, vb));
                     }
                 }
             }

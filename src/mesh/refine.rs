@@ -129,52 +129,54 @@ pub fn place_vertex(
 }
 
 /// Splits the quad `ring` (counter-clockwise from outside) along the diagonal that keeps
-/// both triangles non-degenerate and unfolded, preferring the one whose midpoint is nearer
-/// the exact surface (a diagonal along a sharp edge lies on it), then the shorter.
+/// both triangles non-degenerate and unfolded, preferring, for a quad that is not planar,
+/// the one whose midpoint is nearer the exact surface (a diagonal along a sharp edge lies on
+/// it), then the shorter.
 pub fn split_quad(ring: [u32; 4], pos: &[DVec3], field: &DistanceField) -> [[u32; 3]; 2] {
     let p = ring.map(|i| pos[i as usize]);
-    let options = [
+    let scale = (p[0] - p[2])
+        .length_squared()
+        .max((p[1] - p[3]).length_squared());
+    // Triangles of each option in ring order: (i, j, m) and (i, m, n).
+    let corners = [[0, 1, 2, 3], [1, 2, 3, 0]];
+    let normals = corners.map(|[i, j, m, n]| {
         (
-            [ring[0], ring[1], ring[2]],
-            [ring[0], ring[2], ring[3]],
-            (p[0], p[2]),
-            [0, 1, 2, 3],
-        ),
-        (
-            [ring[0], ring[1], ring[3]],
-            [ring[1], ring[2], ring[3]],
-            (p[1], p[3]),
-            [0, 1, 3, 2],
-        ),
-    ];
-    let score = |k: usize| -> (u8, f64, f64) {
-        let (_, _, (a, b), _) = options[k];
-        let [i, j, m, n] = if k == 0 { [0, 1, 2, 3] } else { [1, 2, 3, 0] };
-        // Triangles (i, j, m) and (i, m, n) in ring order.
-        let n1 = (p[j] - p[i]).cross(p[m] - p[i]);
-        let n2 = (p[m] - p[i]).cross(p[n] - p[i]);
-        let scale = (a - b).length_squared().max(1e-300);
-        let degenerate = n1.length() <= 1e-12 * scale || n2.length() <= 1e-12 * scale;
-        let folded = n1.dot(n2) <= 0.0;
-        let bad = degenerate as u8 * 2 + folded as u8;
-        (
-            bad,
-            field.distance(0.5 * (a + b)).abs(),
-            (a - b).length_squared(),
+            (p[j] - p[i]).cross(p[m] - p[i]),
+            (p[m] - p[i]).cross(p[n] - p[i]),
         )
+    });
+    let badness = |k: usize| {
+        let (n1, n2) = normals[k];
+        let degenerate = n1.length() <= 1e-12 * scale || n2.length() <= 1e-12 * scale;
+        degenerate as u8 * 2 + (n1.dot(n2) <= 0.0) as u8
     };
-    let (s0, s1) = (score(0), score(1));
-    let pick = if (s1.0, s1.1, s1.2) < (s0.0, s0.1, s0.2) {
-        1
+    let planar = {
+        let n = normals[0].0.normalize_or_zero();
+        (p[3] - p[0]).dot(n).abs() <= 1e-12 * scale.sqrt()
+    };
+    let (b0, b1) = (badness(0), badness(1));
+    let pick = if b0 != b1 {
+        (b1 < b0) as usize
     } else {
-        0
+        let d = |k: usize| {
+            let [i, _, m, _] = corners[k];
+            (p[i] - p[m]).length_squared()
+        };
+        let near = |k: usize| {
+            let [i, _, m, _] = corners[k];
+            field.distance(0.5 * (p[i] + p[m])).abs()
+        };
+        if planar {
+            (d(1) < d(0)) as usize
+        } else {
+            let (f0, f1) = (near(0), near(1));
+            if (f0 - f1).abs() > 1e-12 * scale.sqrt() {
+                (f1 < f0) as usize
+            } else {
+                (d(1) < d(0)) as usize
+            }
+        }
     };
-    // Guard against equal scores within rounding: prefer by distance with a tolerance.
-    let pick = if s0.0 == s1.0 && (s0.1 - s1.1).abs() <= 1e-12 * (s0.1 + s1.1 + 1e-300).max(0.0) {
-        if s1.2 < s0.2 { 1 } else { 0 }
-    } else {
-        pick
-    };
-    let (t1, t2, _, _) = options[pick];
-    [t1, t2]
+    let [i, j, m, n] = corners[pick];
+    [[ring[i], ring[j], ring[m]], [ring[i], ring[m], ring[n]]]
 }

@@ -1,0 +1,140 @@
+//! One chunk's work: sample it, find its quads, trace their crossings exactly, and look for
+//! thin features on its same-sign edges.
+//!
+//! A same-sign edge the exact surface crosses is a feature thinner than a cell. Two inside
+//! samples with an exact gap between them (tangent spheres, a slot narrower than the
+//! tolerance) would glue two sheets through the gap, so the sample nearer the surface is
+//! **flipped** to outside (the surface moves by at most its `|f| ≤ h`, within the
+//! tolerance) and the chunks that read it are meshed again with the flip; every thin
+//! feature found is also reported with its location. Knows the tracer and the grid.
+
+use super::grid::{Grid, point_key};
+use super::nets::{self, RawQuad, VertexSeed};
+use super::refine::{self, EdgeCrossing};
+use super::sparse::{self, SIDE, SurfaceChunk, global_sample, linear};
+use super::topology::SheetTable;
+use crate::sdf::DistanceField;
+use crate::trace::{Intervals, Ray, Tracer};
+
+/// What one chunk contributes.
+pub struct ChunkResult {
+    pub quads: Vec<RawQuad>,
+    pub crossings: Vec<EdgeCrossing>,
+    pub seeds: Vec<VertexSeed>,
+    pub evaluated: u64,
+    pub traced: u64,
+    pub bisected: u64,
+    /// Midpoint and width of each thin feature found on the chunk's own edges.
+    pub thin: Vec<([f64; 3], f64)>,
+    /// Samples to flip to outside (point keys).
+    pub flips: Vec<u64>,
+}
+
+/// Does the chunk's sample array hold any of the (sorted) flipped samples?
+pub fn sees_any(coord: [u32; 3], flips: &[u64]) -> bool {
+    let lo = global_sample(coord, [0; 3]);
+    let hi = global_sample(coord, [SIDE - 1; 3]);
+    flips.iter().any(|&k| {
+        let p = super::grid::key_point(k);
+        (0..3).all(|a| lo[a] <= p[a] && p[a] <= hi[a])
+    })
+}
+
+/// Meshes one chunk; `flips` (sorted point keys) are samples forced outside. With no flips
+/// given, the chunk also looks for thin features and proposes flips.
+pub fn mesh_chunk(
+    grid: &Grid,
+    chunk: &SurfaceChunk<'_>,
+    table: &SheetTable,
+    tracer: &Tracer<'_>,
+    field: &DistanceField,
+    flips: &[u64],
+) -> ChunkResult {
+    let mut samples = sparse::sample_chunk(grid, chunk);
+    if !flips.is_empty() {
+        apply_flips(&mut samples, chunk.coord, flips);
+    }
+    let (quads, seeds) = nets::chunk_quads(chunk.coord, &samples, table);
+    let mut bisected = 0;
+    let crossings: Vec<EdgeCrossing> = quads
+        .iter()
+        .map(|q| {
+            let mut end = q.start;
+            end[q.axis] += 1;
+            let c = refine::edge_crossing(
+                tracer,
+                field,
+                grid.point(q.start),
+                grid.point(end),
+                q.start_inside,
+            );
+            bisected += c.leaf.is_none() as u64;
+            c
+        })
+        .collect();
+    let mut result = ChunkResult {
+        traced: crossings.len() as u64,
+        quads,
+        crossings,
+        seeds,
+        evaluated: samples.evaluated,
+        bisected,
+        thin: Vec::new(),
+        flips: Vec::new(),
+    };
+    if flips.is_empty() {
+        thin_features(grid, tracer, &samples, chunk.coord, &mut result);
+    }
+    result
+}
+
+fn apply_flips(samples: &mut sparse::ChunkSamples, coord: [u32; 3], flips: &[u64]) {
+    for k in 0..SIDE {
+        for j in 0..SIDE {
+            for i in 0..SIDE {
+                let key = point_key(global_sample(coord, [i, j, k]));
+                if flips.binary_search(&key).is_ok() {
+                    let v = &mut samples.values[linear([i, j, k])];
+                    *v = v.abs().max(f64::MIN_POSITIVE);
+                }
+            }
+        }
+    }
+}
+
+fn thin_features(
+    grid: &Grid,
+    tracer: &Tracer<'_>,
+    samples: &sparse::ChunkSamples,
+    coord: [u32; 3],
+    result: &mut ChunkResult,
+) {
+    let candidates = nets::thin_candidates(samples, coord, grid.h);
+    result.traced += candidates.len() as u64;
+    let mut out = Intervals::new();
+    for &(start, axis, va, vb) in &candidates {
+        let a = grid.point(start);
+        let mut e = start;
+        e[axis] += 1;
+        let ray = Ray::new(a, grid.point(e) - a);
+        tracer.intervals(&ray, 0.0, 1.0, &mut out);
+        for iv in &out {
+            if !iv.enter.is_clipped() && !iv.exit.is_clipped() {
+                let mid = ray.at(0.5 * (iv.enter.t + iv.exit.t));
+                result.thin.push((mid.to_array(), iv.len() * grid.h));
+            }
+        }
+        // A gap: the segment starts and ends inside but leaves the solid between.
+        if out.len() >= 2 && va < 0.0 && vb < 0.0 {
+            for w in out.windows(2) {
+                let mid = ray.at(0.5 * (w[0].exit.t + w[1].enter.t));
+                result
+                    .thin
+                    .push((mid.to_array(), (w[1].enter.t - w[0].exit.t) * grid.h));
+            }
+            result
+                .flips
+                .push(point_key(if va.abs() <= vb.abs() { start } else { e }));
+        }
+    }
+}
