@@ -45,6 +45,7 @@ pub mod qef;
 pub mod refine;
 pub mod sparse;
 pub mod topology;
+pub mod validate;
 
 pub use deviation::Deviation;
 pub use indexed::{IndexedMesh, Part};
