@@ -43,6 +43,14 @@ enum Command {
     /// mesh), doubling the grid until two resolutions agree to the tolerance; their
     /// difference is printed as the error estimate.
     Volume(VolumeArgs),
+    /// Mesh the exact solid: validated STL, GLB or glTF, with its volume and deviation.
+    ///
+    /// Sparse sampling of the signed distance near the surface, surface nets, vertices
+    /// placed on the exact surface (dual contouring), every mesh validated before it is
+    /// written. Exit codes: 1 model error or empty model, 3 a mesh failed validation (a bug).
+    Mesh(cli::mesh::MeshArgs),
+    /// Sweep an accuracy knob and report what it costs (table, and a chart with -o).
+    Study(cli::study::StudyArgs),
 }
 
 #[derive(clap::Args, Debug)]
@@ -112,6 +120,8 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Tree(args) => tree(&args),
         Command::Volume(args) => volume(&args),
+        Command::Mesh(args) => cli::mesh::run(&args),
+        Command::Study(args) => cli::study::run(&args),
     }
 }
 

@@ -17,7 +17,7 @@ fn probe() {
             0.02,
         ),
         ("menger1", menger(1), 0.01),
-        ("menger2", menger(2), 0.005),
+        ("menger2", menger(2), 0.01),
         (
             "coinc",
             "difference() { cube([2,2,2]); cube([1,2,2]); }".into(),
@@ -79,6 +79,21 @@ fn probe() {
             }
         };
         let v = out.mesh.signed_volume();
+        let t1 = std::time::Instant::now();
+        let rep = csgkit::mesh::validate::validate(&out.mesh);
+        println!(
+            "{name}: printable {} problems {} shells {} genus {:?} ({:.2}s)\n{}",
+            rep.is_printable(),
+            rep.problem_count(),
+            rep.shells,
+            rep.genus,
+            t1.elapsed().as_secs_f64(),
+            if rep.is_printable() {
+                String::new()
+            } else {
+                format!("{rep}")
+            }
+        );
         println!(
             "{name}: tris {} vol {v} sampled {} split {} bis {} thin {} {:?} dev {:.3e} probs {:?} shells {} {:.3}s {:?}",
             out.mesh.triangle_count(),

@@ -1,33 +1,131 @@
+//! Mesh volumes against analytic volumes, within a bound derived from the tolerance.
+//!
+//! The bound: vertices lie on the exact surface (QEF of exact crossings, up to the offset
+//! of a tangent-plane fit, which is of the same order as the sag below), and a triangle's
+//! vertices are in neighbouring cells, so its sides are at most `2√3·h` long; a chord of
+//! length L on a surface of smallest curvature radius R sags at most `L²/(8R) = 1.5h²/R`.
+//! So the volume between mesh and surface is at most `area · 1.5h²/R`. All-planar models are
+//! reproduced exactly (vertices at exact plane intersections): 1e-9 relative.
+
 mod mesh_support;
 use mesh_support::*;
 
+use csgkit::mesh::validate::validate;
+use std::f64::consts::PI;
+
+/// Meshes, validates, and checks `|V − exact| ≤ area · 1.5 h² / r_min`.
+fn check_curved(text: &str, h: f64, exact: f64, area: f64, r_min: f64) {
+    let out = mesh(text, h);
+    let report = validate(&out.mesh);
+    assert!(report.is_printable(), "{text}: {report}");
+    let v = out.mesh.signed_volume();
+    let bound = area * 1.5 * h * h / r_min;
+    assert!(
+        (v - exact).abs() <= bound,
+        "{text}: volume {v}, exact {exact}, |ΔV| {} > bound {bound}",
+        (v - exact).abs()
+    );
+    let dev = out.deviation.expect("measured").max;
+    assert!(
+        dev <= 1.5 * h * h / r_min + 1e-12,
+        "{text}: deviation {dev}"
+    );
+}
+
 #[test]
-fn probe() {
-    for (name, text, tol) in [
-        ("sphere", "sphere(1);", 0.02),
-        ("cube", "cube(1);", 0.02),
-        (
-            "dice",
-            "difference(){intersection(){cube(2,center=true);sphere(r=1.35);} cylinder(r=0.7,h=3,center=true); rotate([90,0,0]) cylinder(r=0.7,h=3,center=true); rotate([0,90,0]) cylinder(r=0.7,h=3,center=true);}",
-            0.02,
-        ),
-    ] {
-        let t0 = std::time::Instant::now();
-        let out = mesh(text, tol);
+fn sphere_volume_within_the_sag_bound() {
+    check_curved("sphere(1);", 0.02, 4.0 / 3.0 * PI, 4.0 * PI, 1.0);
+}
+
+#[test]
+fn cylinder_volume_within_the_sag_bound() {
+    check_curved("cylinder(r=1, h=2);", 0.02, 2.0 * PI, 6.0 * PI, 1.0);
+}
+
+#[test]
+fn torus_volume_within_the_sag_bound() {
+    // R = 2, r = 0.5: V = 2π²Rr², A = 4π²Rr, smallest curvature radius r.
+    check_curved(
+        "rotate_extrude() translate([2, 0]) circle(r = 0.5);",
+        0.025,
+        2.0 * PI * PI * 2.0 * 0.25,
+        4.0 * PI * PI * 2.0 * 0.5,
+        0.5,
+    );
+}
+
+#[test]
+fn dice_volume_within_the_sag_bound_of_the_exact_volume() {
+    let tree = lowered_file("models/csg-dice.scad");
+    let tracer = csgkit::trace::Tracer::new(&tree).unwrap();
+    let bbox = tree.bbox().unwrap();
+    let accuracy = csgkit::props::Accuracy {
+        tolerance: 1e-5,
+        ..Default::default()
+    };
+    let props = csgkit::props::mass_properties(&tracer, &bbox, &accuracy, |_| {});
+    let out = csgkit::mesh::mesh_solid(
+        &tree,
+        &csgkit::mesh::MeshOptions {
+            tolerance: Some(0.02),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let report = validate(&out.mesh);
+    assert!(report.is_printable(), "{report}");
+    assert_eq!(report.shells, 1);
+    let h: f64 = 0.02;
+    let bound = props.area * 1.5 * h * h / 0.7 + props.volume_error;
+    let dv = (out.mesh.signed_volume() - props.volume).abs();
+    assert!(dv <= bound, "|ΔV| {dv} > {bound}");
+}
+
+#[test]
+fn cube_corners_are_reproduced_exactly() {
+    let out = mesh("cube(1);", 0.02);
+    let report = validate(&out.mesh);
+    assert!(report.is_printable(), "{report}");
+    assert!((out.mesh.signed_volume() - 1.0).abs() <= 1e-9);
+    for corner in 0..8 {
+        let c = [corner & 1, corner >> 1 & 1, corner >> 2 & 1].map(|b| b as f64);
+        let nearest = out
+            .mesh
+            .positions
+            .iter()
+            .map(|p| (0..3).map(|a| (p[a] - c[a]).abs()).fold(0.0, f64::max))
+            .fold(f64::INFINITY, f64::min);
+        assert!(nearest <= 1e-12, "corner {c:?}: nearest vertex {nearest}");
+    }
+    assert!(out.deviation.unwrap().max <= 1e-9);
+}
+
+fn menger(level: u32) -> String {
+    format!(
+        "module bars(k) {{ n = pow(3, k-1); s = 1/pow(3, k); for (i=[0:n-1], j=[0:n-1]) {{ \
+         translate([-0.5, 3*s*i + s, 3*s*j + s]) cube([2, s, s]); \
+         translate([3*s*i + s, -0.5, 3*s*j + s]) cube([s, 2, s]); \
+         translate([3*s*i + s, 3*s*j + s, -0.5]) cube([s, s, 2]); }} }} \
+         module menger(level) {{ if (level == 0) cube(1); else difference() {{ menger(level - 1); bars(level); }} }} \
+         menger({level});"
+    )
+}
+
+#[test]
+fn menger_sponges_are_exact_to_1e_9() {
+    // Level 1 genus 5, level 2 genus 81 (a closed, connected surface).
+    for (level, tol, genus) in [(1u32, 0.02, 5i64), (2, 0.01, 81)] {
+        let out = mesh(&menger(level), tol);
+        let report = validate(&out.mesh);
+        assert!(report.is_printable(), "level {level}: {report}");
+        assert_eq!(report.shells, 1);
+        assert_eq!(report.genus, Some(genus), "level {level}");
+        let exact = (20.0f64 / 27.0).powi(level as i32);
         let v = out.mesh.signed_volume();
-        println!(
-            "{name}: tris {} verts {} vol {v} sampled {} chunks {} split {} bis {} thin {} dev {:?} probs {:?} shells {} {:.3}s",
-            out.mesh.triangle_count(),
-            out.mesh.positions.len(),
-            out.cells_sampled,
-            out.surface_chunks,
-            out.split_cells,
-            out.bisected,
-            out.thin_features.count,
-            out.deviation,
-            edge_problems(&out.mesh),
-            shells(&out.mesh),
-            t0.elapsed().as_secs_f64()
+        assert!(
+            (v - exact).abs() <= 1e-9 * exact,
+            "level {level}: {v} vs {exact}"
         );
+        assert!(out.deviation.unwrap().max <= 1e-9, "level {level}");
     }
 }

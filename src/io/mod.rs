@@ -8,6 +8,7 @@ pub mod atomic;
 pub mod csg_text;
 pub mod gltf;
 pub mod mesh_format;
+pub mod plot;
 pub mod stl;
 pub mod tree_json;
 

@@ -48,9 +48,9 @@ fn along(tracer: &Tracer<'_>, p: DVec3, dir: DVec3, reach: f64) -> f64 {
 
 /// An upper bound on the distance from `p` to the surface: along the mesh normal first, and
 /// along the field's gradient when that is not already within twice the field's lower
-/// bound. A point where the field is 0 and neither line finds a crossing (two solids
-/// touching along it, merged by the regularized booleans on both lines) counts as on the
-/// surface.
+/// bound, and along the three axes when neither finds a crossing (two solids touching,
+/// merged by the regularized booleans on both lines). A point where the field is 0 and no
+/// line finds a crossing counts as on the surface.
 fn distance(tracer: &Tracer<'_>, field: &DistanceField, p: DVec3, n: DVec3, h: f64) -> f64 {
     let reach = 4.0 * h;
     let f = field.distance(p).abs();
@@ -58,7 +58,13 @@ fn distance(tracer: &Tracer<'_>, field: &DistanceField, p: DVec3, n: DVec3, h: f
     if d <= 2.0 * f + 1e-12 * h {
         return d;
     }
-    let d = d.min(along(tracer, p, gradient(field, p, h), reach));
+    let mut d = d.min(along(tracer, p, gradient(field, p, h), reach));
+    if d >= reach {
+        // Both lines run along a place where two solids touch: try the axes.
+        for axis in [DVec3::X, DVec3::Y, DVec3::Z] {
+            d = d.min(along(tracer, p, axis, reach));
+        }
+    }
     if d >= reach && f <= 1e-12 * h { f } else { d }
 }
 

@@ -126,6 +126,16 @@ pub struct MeshOutput {
 pub enum MeshError {
     #[error("the model is empty")]
     Empty,
+    #[error(
+        "no surface was found at this tolerance, but {count} grid edges cross features thinner than a cell (for example {width:.3e} wide at [{}, {}, {}]); use --tolerance {advice:.3e} or finer",
+        at[0], at[1], at[2]
+    )]
+    OnlyThinFeatures {
+        count: u64,
+        at: [f64; 3],
+        width: f64,
+        advice: f64,
+    },
     #[error("the model is 2D (shapes not under an extrusion): there is no solid to mesh")]
     TwoDimensional,
     #[error("the tolerance must be a positive number, got {0}")]
@@ -306,7 +316,15 @@ fn assemble(
         }
     }
     if quads.is_empty() {
-        return Err(MeshError::Empty);
+        return Err(match thin.examples.first() {
+            Some(&(at, width)) => MeshError::OnlyThinFeatures {
+                count: thin.count,
+                at,
+                width,
+                advice: 0.5 * width,
+            },
+            None => MeshError::Empty,
+        });
     }
     let mut edges: Vec<(u64, u32)> = quads
         .iter()
@@ -322,12 +340,27 @@ fn assemble(
         cells.dedup();
         (all - cells.len()) as u64
     };
-    let positions: Vec<DVec3> = seeds
+    let mut placed: Vec<(DVec3, DVec3)> = seeds
         .par_iter()
         .map(|&(key, config)| {
             refine::place_vertex(grid, table, key, config, &edges, &crossings, tracer, field)
         })
         .collect();
+    // Sheets of one cell are adjacent in key order.
+    let mut start = 0;
+    while start < seeds.len() {
+        let cell = seeds[start].0 >> 2;
+        let end = start
+            + seeds[start..]
+                .iter()
+                .take_while(|s| s.0 >> 2 == cell)
+                .count();
+        if end - start > 1 {
+            refine::separate_sheets(&mut placed[start..end], grid.h);
+        }
+        start = end;
+    }
+    let positions: Vec<DVec3> = placed.into_iter().map(|p| p.0).collect();
     let index = |key: u64| -> u32 {
         seeds
             .binary_search_by_key(&key, |s| s.0)

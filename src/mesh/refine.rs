@@ -89,7 +89,8 @@ pub fn lookup(sorted: &[(u64, u32)], key: u64) -> Option<u32> {
 }
 
 /// The position of the vertex `key` (cell and sheet) of a cell with corner configuration
-/// `config`: the QEF minimiser of its sheet's crossings, clamped to the cell.
+/// `config`: the QEF minimiser of its sheet's crossings, clamped to the cell, and the
+/// sheet's mass point.
 #[allow(clippy::too_many_arguments)]
 pub fn place_vertex(
     grid: &Grid,
@@ -100,7 +101,7 @@ pub fn place_vertex(
     crossings: &[EdgeCrossing],
     tracer: &Tracer<'_>,
     field: &DistanceField,
-) -> DVec3 {
+) -> (DVec3, DVec3) {
     let cell = key_point(key >> 2);
     let sheet = (key & 3) as u8;
     let mut qef = Qef::default();
@@ -125,7 +126,7 @@ pub fn place_vertex(
     }
     let lo = grid.point(cell);
     let hi = lo + DVec3::splat(grid.h);
-    qef.solve().clamp(lo, hi)
+    (qef.solve().clamp(lo, hi), qef.mass_point())
 }
 
 /// Splits the quad `ring` (counter-clockwise from outside) along the diagonal that keeps
@@ -179,4 +180,21 @@ pub fn split_quad(ring: [u32; 4], pos: &[DVec3], field: &DistanceField) -> [[u32
     };
     let [i, j, m, n] = corners[pick];
     [[ring[i], ring[j], ring[m]], [ring[i], ring[m], ring[n]]]
+}
+
+/// Moves apart the vertices of one cell's sheets that landed on the same point (two solids
+/// touching along an edge or at a point, where both QEFs find the shared corner): each moves
+/// `1e-5·h` toward its own sheet's mass point, so the shells share no vertex position and
+/// do not touch.
+pub fn separate_sheets(placed: &mut [(DVec3, DVec3)], h: f64) {
+    let close = 1e-7 * h;
+    for i in 0..placed.len() {
+        let shared =
+            (0..placed.len()).any(|j| j != i && placed[j].0.distance(placed[i].0) <= close);
+        if shared {
+            let (p, m) = placed[i];
+            let away = (m - p).normalize_or_zero();
+            placed[i].0 = p + away * (1e-5 * h);
+        }
+    }
 }

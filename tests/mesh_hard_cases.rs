@@ -1,0 +1,139 @@
+//! The kernel's hard cases, meshed: each must give a printable mesh with the right shells.
+
+mod mesh_support;
+use mesh_support::*;
+
+use csgkit::mesh::validate::validate;
+use csgkit::mesh::{MeshError, MeshOptions, mesh_solid};
+
+fn printable(text: &str, h: f64) -> (csgkit::mesh::MeshOutput, csgkit::mesh::validate::MeshReport) {
+    let out = mesh(text, h);
+    let report = validate(&out.mesh);
+    assert!(report.is_printable(), "{text}: {report}");
+    assert_eq!(edge_problems(&out.mesh), (0, 0, 0), "{text}");
+    (out, report)
+}
+
+#[test]
+fn coincident_difference_leaves_one_clean_box() {
+    let (out, report) = printable("difference() { cube([2,2,2]); cube([1,2,2]); }", 0.02);
+    assert_eq!(report.shells, 1);
+    assert!((out.mesh.signed_volume() - 4.0).abs() <= 1e-9);
+    assert!(out.deviation.unwrap().max <= 1e-9);
+}
+
+#[test]
+fn boxes_sharing_a_face_are_one_shell() {
+    let (out, report) = printable("union() { cube(1); translate([1,0,0]) cube(1); }", 0.02);
+    assert_eq!(report.shells, 1);
+    assert_eq!(report.genus, Some(0));
+    assert!((out.mesh.signed_volume() - 2.0).abs() <= 1e-9);
+}
+
+#[test]
+fn boxes_touching_along_an_edge_are_two_shells_sharing_no_vertex() {
+    // The validator welds vertices by exact position, so "printable with two shells" means
+    // no shared vertex position and no touching triangles.
+    let (out, report) = printable("union() { cube(1); translate([1,1,0]) cube(1); }", 0.02);
+    assert_eq!(report.shells, 2);
+    assert_eq!(shells(&out.mesh), 2);
+    // The vertices moved apart by 1e-5·h (see refine::separate_sheets) cost at most that
+    // much volume along the touching edge.
+    assert!((out.mesh.signed_volume() - 2.0).abs() <= 1e-5 * 0.02 * 0.02 * 4.0 + 1e-9);
+    assert!(out.deviation.unwrap().max <= 2e-5 * 0.02);
+}
+
+#[test]
+fn tangent_spheres_are_two_shells() {
+    let (out, report) = printable("union() { sphere(1); translate([2,0,0]) sphere(1); }", 0.02);
+    assert_eq!(report.shells, 2);
+    // The gap at the tangent point was found and the sample nearest it flipped.
+    assert!(out.thin_features.count > 0);
+    let exact = 8.0 / 3.0 * std::f64::consts::PI;
+    // Sag bound (see mesh_volumes.rs) plus the flipped samples: each moves the surface by
+    // at most h over a cell's face.
+    let h: f64 = 0.02;
+    let bound =
+        8.0 * std::f64::consts::PI * 1.5 * h * h + out.thin_features.count as f64 * h.powi(3);
+    assert!((out.mesh.signed_volume() - exact).abs() <= bound);
+}
+
+#[test]
+fn thin_wall_survives_at_a_tolerance_finer_than_its_thickness() {
+    let (out, report) = printable("cube([1, 1, 0.01]);", 0.008);
+    assert_eq!(report.shells, 1);
+    assert!((out.mesh.signed_volume() - 0.01).abs() <= 1e-9);
+}
+
+#[test]
+fn thin_wall_coarser_than_the_grid_is_reported_with_its_location() {
+    let tree = lowered("cube([1, 1, 0.01]);");
+    let options = MeshOptions {
+        tolerance: Some(0.05),
+        ..Default::default()
+    };
+    match mesh_solid(&tree, &options) {
+        Err(MeshError::OnlyThinFeatures {
+            count, at, width, ..
+        }) => {
+            assert!(count > 0);
+            assert!((0.0..=0.01).contains(&at[2]), "{at:?}");
+            assert!((width - 0.01).abs() <= 1e-9, "{width}");
+        }
+        other => panic!("expected thin features, got {other:?}"),
+    }
+}
+
+#[test]
+fn an_empty_result_is_reported_as_empty() {
+    let tree = lowered("difference() { cube(1); cube(1); }");
+    let r = mesh_solid(&tree, &MeshOptions::default());
+    assert!(matches!(r, Err(MeshError::Empty)), "{r:?}");
+    assert_eq!(MeshError::Empty.to_string(), "the model is empty");
+}
+
+#[test]
+fn extreme_scales_behave_the_same() {
+    let model = |s: &str| {
+        format!("scale({s}) difference() {{ cube(1); translate([0.5,0.5,0.5]) sphere(0.4); }}")
+    };
+    let small = mesh(&model("1e-4"), 0.02e-4);
+    let big = mesh(&model("1e5"), 0.02e5);
+    let unit = mesh(&model("1"), 0.02);
+    for (out, s) in [(&small, 1e-4f64), (&big, 1e5), (&unit, 1.0)] {
+        let report = validate(&out.mesh);
+        assert!(report.is_printable(), "scale {s}: {report}");
+        assert_eq!(report.shells, 2, "scale {s}: the cube and its cavity");
+        assert_eq!(out.mesh.triangle_count(), unit.mesh.triangle_count());
+        let v = out.mesh.signed_volume() / s.powi(3);
+        assert!(
+            (v - unit.mesh.signed_volume()).abs() <= 1e-9,
+            "scale {s}: {v}"
+        );
+        let dev = out.deviation.unwrap().max / s;
+        assert!(
+            (dev - unit.deviation.unwrap().max).abs() <= 1e-6 * dev,
+            "scale {s}: {dev}"
+        );
+    }
+}
+
+#[test]
+fn coloured_parts_cover_all_triangles() {
+    let out = mesh(
+        "color(\"red\") cube(1); color([0,0,1]) translate([2,0,0]) sphere(0.5);",
+        0.02,
+    );
+    assert_eq!(out.mesh.parts.len(), 2);
+    let total: usize = out.mesh.parts.iter().map(|p| p.triangle_count).sum();
+    assert_eq!(total, out.mesh.triangle_count());
+    let red = out
+        .mesh
+        .parts
+        .iter()
+        .find(|p| p.color == Some([1.0, 0.0, 0.0, 1.0]))
+        .expect("red part");
+    // The cube's part is the cube: 2 triangles per surface cell of its 6 faces.
+    let cube_cells = 6.0 / (0.02f64 * 0.02);
+    assert!((red.triangle_count as f64 / (2.0 * cube_cells) - 1.0).abs() < 0.05);
+}
