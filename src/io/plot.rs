@@ -46,6 +46,8 @@ const HEIGHT: u32 = 500;
 
 /// Draws the panels side by side into `path` (`.svg` or `.png`).
 pub fn write_chart(path: &Path, title: &str, panels: &[Panel]) -> Result<(), PlotError> {
+    // With ab_glyph every backend measures text with the registered font, SVG included.
+    register_font();
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
@@ -61,7 +63,6 @@ pub fn write_chart(path: &Path, title: &str, panels: &[Panel]) -> Result<(), Plo
             text.into_bytes()
         }
         Some("png") => {
-            register_font();
             let mut rgb = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
             {
                 let root =
