@@ -51,6 +51,14 @@ enum Command {
     /// Progressive: passes of samples per pixel until --spp or --time-limit. Prints rays
     /// traced, rays per second, seconds and the samples per pixel reached.
     Render(cli::render::RenderArgs),
+    /// Mesh the exact solid: validated STL, GLB or glTF, with its volume and deviation.
+    ///
+    /// Sparse sampling of the signed distance near the surface, surface nets, vertices
+    /// placed on the exact surface (dual contouring), every mesh validated before it is
+    /// written. Exit codes: 1 model error or empty model, 3 a mesh failed validation (a bug).
+    Mesh(cli::mesh::MeshArgs),
+    /// Sweep an accuracy knob and report what it costs (table, and a chart with -o).
+    Study(cli::study::StudyArgs),
 }
 
 #[derive(clap::Args, Debug)]
@@ -122,6 +130,8 @@ fn main() -> ExitCode {
         Command::Volume(args) => volume(&args),
         Command::Check(args) => cli::check::run(&args),
         Command::Render(args) => cli::render::run(&args),
+        Command::Mesh(args) => cli::mesh::run(&args),
+        Command::Study(args) => cli::study::run(&args),
     }
 }
 

@@ -10,6 +10,7 @@ pub mod csg_text;
 pub mod gltf;
 pub mod image;
 pub mod mesh_format;
+pub mod plot;
 pub mod stl;
 pub mod tree_json;
 
