@@ -59,6 +59,8 @@ import numpy as np
 M3 = mf.Manifold
 CS = mf.CrossSection
 FIRST_SEGMENTS = 16
+# Slices per full turn (over 4) and profile edges for twisted extrusions, at least.
+TWIST_SEGMENTS = 256
 
 
 class TreeError(Exception):
@@ -273,8 +275,8 @@ def build_linear_extrude(node, n, acc):
     # OpenSCAD's positive twist turns clockwise seen from +z; manifold3d's counter-clockwise.
     # The side between slices is ruled, off the true twisted surface to first order in the
     # twist per slice: estimate from two slice counts (error ∝ 1/slices).
-    slices = max(8, math.ceil(abs(twist) / 360.0 * n * 4))
-    section = densify(profile.section, n)
+    slices = max(16, math.ceil(abs(twist) / 360.0 * 4 * max(n, TWIST_SEGMENTS)))
+    section = densify(profile.section, max(n, TWIST_SEGMENTS))
     coarse = M3.extrude(section, height, slices, -twist, (sx, sy))
     fine = M3.extrude(section, height, 2 * slices, -twist, (sx, sy))
     acc.add(2.0 * abs(coarse.volume() - fine.volume()), rigorous=False)
@@ -285,7 +287,7 @@ def densify(section, n):
     """Splits long profile edges: the twisted side's error grows with the square of edge length."""
     polys = section.to_polygons()
     perimeter = sum(float(np.linalg.norm(b - a)) for a, b in polygon_edges(section))
-    longest = perimeter / max(64, n)
+    longest = perimeter / n
     out = []
     for poly in polys:
         pts = np.asarray(poly, dtype=np.float64)
@@ -419,7 +421,7 @@ def choose_segments(tree, target, max_segments, max_triangles):
     counts = counts_for(hi)
     if triangles(counts) > max_triangles:
         counts = counts_for(lo)
-    capped = bound(counts) > target * volume0 * 1.0001
+    capped = bool(bound(counts) > target * volume0 * 1.0001)
     counts = {leaf: 4 * math.ceil(n / 4) for leaf, n in counts.items()}
     return (lambda leaf: counts.get(leaf, n0)), max(counts.values()), capped
 
@@ -450,8 +452,8 @@ def run_tree(args):
         "segments": n,
         "target": args.target,
         "capped": capped,
-        "volume_bound": bound,
-        "volume_bound_relative": bound / out["volume"] if out["volume"] > 0 else None,
+        "volume_bound": float(bound),
+        "volume_bound_relative": float(bound / out["volume"]) if out["volume"] > 0 else None,
         "bound_kind": "estimated" if acc.estimated > 0 else "rigorous",
         "leaves": acc.leaves,
         "seconds": time.perf_counter() - built,

@@ -1,0 +1,202 @@
+#!/usr/bin/env python3
+"""csgkit mesh against manifold3d and OpenSCAD 2021.01 on the same models, side by side (issue 4,
+"Benchmarks"). Not a test: it prints a markdown table of seconds, triangles and volume error,
+and the machine it ran on.
+
+  .venv/bin/python bench/mesh_peers.py [--csgkit target/release/csgkit] [--models a,b]
+                                       [--error 1e-3] [--openscad-timeout 300] [--quick]
+
+For each model:
+* the exact volume: a closed form where there is one, otherwise manifold3d's rebuild at a 1e-5
+  target with its rigorous facet bound (tests/reference/manifold_ref.py);
+* csgkit: `csgkit mesh MODEL -o x.stl --tolerance T --json`, T adjusted (at most three runs) until
+  the reported volume error is at most --error; the last run's seconds and triangles are shown;
+* manifold3d: the model rebuilt from its primitives with one segment count n for every circle,
+  chosen from a run at n = 32 and the 1/n² law so that the volume error is about --error; the
+  seconds are for building the solid (primitives, booleans, triangle count);
+* OpenSCAD 2021.01: `openscad -o x.stl MODEL` as the model is written (its own $fn), wall
+  seconds, with the STL's volume read by manifold3d.
+
+Run it on a quiet machine: every figure is one run, wall time.
+"""
+
+import argparse
+import json
+import math
+import os
+import platform
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO / "tests" / "reference"))
+import manifold_ref  # noqa: E402
+
+PI = math.pi
+MODELS = {
+    "dice": ("models/dice.scad", None),
+    "torus": ("fixtures/reference-models/torus_R2_r05.scad", 2 * PI**2 * 2 * 0.5**2),
+    "cube with three holes": (
+        "bench/models/cube_three_holes.scad",
+        10 - 1.5 * PI - (2 - math.sqrt(2)),
+    ),
+    "1,000-sphere grid": ("models/sphere-grid.scad", 1000 * 4 / 3 * PI * 0.8**3),
+    "Menger sponge level 3": ("fixtures/reference-models/menger3.scad", (20 / 27) ** 3),
+}
+QUICK = ["torus", "cube with three holes"]
+
+
+def machine():
+    cpu = platform.processor() or "unknown CPU"
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
+    return f"{os.cpu_count()} cores (nproc), {cpu}, load average {load} at start"
+
+
+def tree_of(csgkit, model, tmp):
+    out = Path(tmp) / "tree.json"
+    subprocess.run([csgkit, "tree", "--format", "json", "-o", str(out), str(model)], check=True)
+    return json.loads(out.read_text())
+
+
+def exact_volume(tree, closed_form):
+    if closed_form is not None:
+        return closed_form, "closed form"
+    segments, _, _ = manifold_ref.choose_segments(tree, 1e-5, 1024, 4e6)
+    solid, acc = manifold_ref.build(tree, segments)
+    v, bound = solid.volume(), acc.rigorous + acc.estimated
+    return v, f"manifold3d ± {bound / v:.1e}"
+
+
+def manifold_run(tree, exact, error):
+    """Seconds, triangles, relative error at the segment count that gives about `error`."""
+
+    def timed(n):
+        start = time.perf_counter()
+        solid, _ = manifold_ref.build(tree, lambda leaf: n)
+        triangles = solid.num_tri()  # forces manifold3d's lazy booleans
+        return time.perf_counter() - start, triangles, solid.volume() / exact - 1.0
+
+    if not manifold_ref.has_curves(tree["root"]):
+        return timed(3) + (0,)
+    _, _, e32 = timed(32)
+    n = 32 if abs(e32) <= error else 4 * math.ceil(32 * math.sqrt(abs(e32) / error) / 4)
+    return timed(n) + (n,)
+
+
+def csgkit_run(csgkit, model, exact, error, tmp):
+    """Seconds, triangles, relative error of csgkit mesh, tolerance adjusted to `error`."""
+    help_text = subprocess.run([csgkit, "--help"], capture_output=True, text=True).stdout
+    if " mesh " not in help_text:
+        return None
+    stl = Path(tmp) / "csgkit.stl"
+    tree = tree_of(csgkit, model, tmp)
+    lo, hi = (tree["root"]["bbox"][0], tree["root"]["bbox"][1])
+    diagonal = math.dist(lo, hi)
+    tolerance = diagonal / 500
+    result = None
+    for _ in range(3):
+        p = subprocess.run(
+            [csgkit, "mesh", str(model), "-o", str(stl), "--tolerance", repr(tolerance), "--json",
+             "--quiet"],
+            capture_output=True, text=True,
+        )
+        if p.returncode != 0:
+            return ("error: " + p.stderr.strip().splitlines()[-1]) if p.stderr.strip() else "error"
+        r = json.loads(p.stdout)
+        rel = abs(r["mesh_volume"] / exact - 1.0)
+        result = (r["seconds"], r["triangles"], r["mesh_volume"] / exact - 1.0, tolerance)
+        if rel <= error:
+            break
+        # Volume error grows like the tolerance squared (smooth parts) to linearly (edges).
+        tolerance *= max(0.1, min(0.7, error / rel))
+    return result
+
+
+def openscad_run(model, exact, timeout, tmp):
+    exe = shutil.which("openscad")
+    if exe is None:
+        return "openscad not installed (apt-get install openscad)"
+    version = subprocess.run([exe, "--version"], capture_output=True, text=True)
+    stl = Path(tmp) / "openscad.stl"
+    start = time.perf_counter()
+    try:
+        p = subprocess.run([exe, "-o", str(stl), str(model)], capture_output=True, text=True,
+                           timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return f"over {timeout} s"
+    seconds = time.perf_counter() - start
+    if p.returncode != 0 or not stl.exists():
+        return f"failed (exit {p.returncode})"
+    tris = manifold_ref.read_stl(str(stl))
+    v = signed_volume(tris)
+    return seconds, len(tris), v / exact - 1.0, (version.stderr or version.stdout).strip()
+
+
+def signed_volume(tris):
+    import numpy as np
+
+    t = tris.astype(np.float64)
+    return float(np.einsum("ij,ij->i", t[:, 0], np.cross(t[:, 1], t[:, 2])).sum() / 6.0)
+
+
+def cell(result, extra=""):
+    if result is None:
+        return "n/a (no `csgkit mesh`)", "", ""
+    if isinstance(result, str):
+        return result, "", ""
+    seconds, triangles, err = result[:3]
+    return f"{seconds:.2f}{extra}", f"{triangles:,}", f"{err:+.2e}"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--csgkit", default=str(REPO / "target" / "release" / "csgkit"))
+    ap.add_argument("--models", help="comma-separated names: " + ", ".join(MODELS))
+    ap.add_argument("--error", type=float, default=1e-3, help="volume error to aim at (0.1 %%)")
+    ap.add_argument("--openscad-timeout", type=float, default=300)
+    ap.add_argument("--quick", action="store_true", help="only " + ", ".join(QUICK))
+    ap.add_argument("--no-openscad", action="store_true")
+    args = ap.parse_args()
+    names = QUICK if args.quick else (args.models.split(",") if args.models else list(MODELS))
+    print(f"Machine: {machine()}\n")
+    rows = []
+    openscad_version = ""
+    for name in names:
+        path, closed = MODELS[name]
+        model = REPO / path
+        with tempfile.TemporaryDirectory() as tmp:
+            tree = tree_of(args.csgkit, model, tmp)
+            exact, source = exact_volume(tree, closed)
+            c = csgkit_run(args.csgkit, model, exact, args.error, tmp)
+            m = manifold_run(tree, exact, args.error)
+            o = "skipped" if args.no_openscad else openscad_run(model, exact, args.openscad_timeout, tmp)
+            if isinstance(o, tuple):
+                openscad_version = o[3]
+        rows.append((name, exact, source, c, m, o))
+        print(f"done: {name}", file=sys.stderr)
+    print(f"Aim: volume error {args.error:.0e}. OpenSCAD: {openscad_version or 'n/a'}.\n")
+    print("| model | exact volume | csgkit s | csgkit triangles | csgkit error | manifold3d s "
+          "| manifold3d triangles | manifold3d error | manifold3d n | OpenSCAD s "
+          "| OpenSCAD triangles | OpenSCAD error |")
+    print("|---" * 12 + "|")
+    for name, exact, source, c, m, o in rows:
+        cs = cell(c, f" (T={c[3]:.3g})" if isinstance(c, tuple) else "")
+        ms = cell(m)
+        os_ = cell(o)
+        print(f"| {name} | {exact:.8g} ({source}) | {' | '.join(cs)} | {' | '.join(ms)} | {m[3]} "
+              f"| {' | '.join(os_)} |")
+
+
+if __name__ == "__main__":
+    main()
