@@ -82,6 +82,17 @@ const CASES: &[Case] = &[
     case(MODELS, "dice", 0, 1),
     // 1,000 disjoint spheres: χ = 2000.
     case(MODELS, "sphere-grid", -999, 1000),
+    // Scene models. Cornell box: five wall slabs meeting only along edges (separate shells);
+    // the blocks stand on the floor (one shell with it).
+    case(MODELS, "cornell", -4, 5),
+    // The die stands on a floor slab: the six pips of its bottom face become sealed voids.
+    case(MODELS, "metal-dice", -6, 7),
+    // Lens, stem, floor and the two boxes connected; the ball touches the floor at one point.
+    case(MODELS, "glass-lens", -1, 2),
+    // Die with a vertical hole sealed by the floor (genus 4), extrusion and cone on the floor:
+    // one shell; the torus (tangent along a circle) and two balls (tangent at a point) apart.
+    // χ = (2 − 8) + 0 + 2 + 2 = −2.
+    case(MODELS, "showcase", 2, 4),
     case(REFERENCE, "coincident_difference", 0, 1),
     case(REFERENCE, "cone_r1_r0_h1", 0, 1),
     case(REFERENCE, "cube_sphere_intersection", 0, 1),
@@ -224,6 +235,10 @@ macro_rules! fast_cases {
 
 fast_cases! {
     bracket => "bracket",
+    cornell => "cornell",
+    metal_dice => "metal-dice",
+    glass_lens => "glass-lens",
+    showcase => "showcase",
     csg_dice => "csg-dice",
     dice => "dice",
     sphere_grid => "sphere-grid",
