@@ -191,6 +191,8 @@ def build_solid(node, segments, acc):
         kids = [build_solid(child, segments, acc) for child in node["children"]]
         op = node["op"]
         if op == "union":
+            if boxes_disjoint(kids):
+                return M3.compose(kids)  # no boolean needed: nothing overlaps or touches
             return M3.batch_boolean(kids, mf.OpType.Add)
         if op == "intersection":
             return M3.batch_boolean(kids, mf.OpType.Intersect)
@@ -202,6 +204,19 @@ def build_solid(node, segments, acc):
     solid = build_leaf(node, segments(acc.current), acc)
     acc.triangles[acc.current] = solid.num_tri()
     return solid
+
+
+def boxes_disjoint(solids):
+    """True when the solids' bounding boxes are pairwise separated (with a gap) along some axis."""
+    if len(solids) < 2:
+        return True
+    b = np.array([s.bounding_box() for s in solids], dtype=np.float64)  # xmin ymin zmin xmax ymax zmax
+    lo, hi = b[:, None, :3], b[None, :, 3:]
+    # Overlap (or touching) on all three axes, for each ordered pair.
+    meets = np.all((b[:, None, :3] <= b[None, :, 3:]) & (b[None, :, :3] <= b[:, None, 3:]), axis=2)
+    del lo, hi
+    np.fill_diagonal(meets, False)
+    return not meets.any()
 
 
 def build_leaf(node, n, acc):
@@ -320,7 +335,26 @@ def build_rotate_extrude(node, n, acc):
 
 
 def shells_of(solid):
-    return len(solid.decompose()) if not solid.is_empty() else 0
+    """Connected components of the triangles (manifold3d's decompose() is far slower for many)."""
+    if solid.is_empty():
+        return 0
+    mesh = solid.to_mesh()
+    tris = np.asarray(mesh.tri_verts, dtype=np.int64)
+    label = np.arange(len(mesh.vert_properties))
+    merge_from = np.asarray(mesh.merge_from_vert, dtype=np.int64)
+    if len(merge_from):
+        label[merge_from] = np.asarray(mesh.merge_to_vert, dtype=np.int64)
+    tris = label[tris]
+    label = np.arange(len(label))
+    while True:  # minimum-label propagation with pointer jumping
+        smallest = label[tris].min(axis=1)
+        new = label.copy()
+        np.minimum.at(new, tris.ravel(), np.repeat(smallest, 3))
+        new = new[new]
+        if np.array_equal(new, label):
+            break
+        label = new
+    return len(np.unique(label[tris]))
 
 
 def report(solid):
