@@ -59,6 +59,8 @@ import numpy as np
 M3 = mf.Manifold
 CS = mf.CrossSection
 FIRST_SEGMENTS = 16
+# Slices per full turn (over 4) and profile edges for twisted extrusions, at least.
+TWIST_SEGMENTS = 256
 
 
 class TreeError(Exception):
@@ -189,6 +191,8 @@ def build_solid(node, segments, acc):
         kids = [build_solid(child, segments, acc) for child in node["children"]]
         op = node["op"]
         if op == "union":
+            if boxes_disjoint(kids):
+                return M3.compose(kids)  # no boolean needed: nothing overlaps or touches
             return M3.batch_boolean(kids, mf.OpType.Add)
         if op == "intersection":
             return M3.batch_boolean(kids, mf.OpType.Intersect)
@@ -200,6 +204,19 @@ def build_solid(node, segments, acc):
     solid = build_leaf(node, segments(acc.current), acc)
     acc.triangles[acc.current] = solid.num_tri()
     return solid
+
+
+def boxes_disjoint(solids):
+    """True when the solids' bounding boxes are pairwise separated (with a gap) along some axis."""
+    if len(solids) < 2:
+        return True
+    b = np.array([s.bounding_box() for s in solids], dtype=np.float64)  # xmin ymin zmin xmax ymax zmax
+    lo, hi = b[:, None, :3], b[None, :, 3:]
+    # Overlap (or touching) on all three axes, for each ordered pair.
+    meets = np.all((b[:, None, :3] <= b[None, :, 3:]) & (b[None, :, :3] <= b[:, None, 3:]), axis=2)
+    del lo, hi
+    np.fill_diagonal(meets, False)
+    return not meets.any()
 
 
 def build_leaf(node, n, acc):
@@ -273,8 +290,8 @@ def build_linear_extrude(node, n, acc):
     # OpenSCAD's positive twist turns clockwise seen from +z; manifold3d's counter-clockwise.
     # The side between slices is ruled, off the true twisted surface to first order in the
     # twist per slice: estimate from two slice counts (error ∝ 1/slices).
-    slices = max(8, math.ceil(abs(twist) / 360.0 * n * 4))
-    section = densify(profile.section, n)
+    slices = max(16, math.ceil(abs(twist) / 360.0 * 4 * max(n, TWIST_SEGMENTS)))
+    section = densify(profile.section, max(n, TWIST_SEGMENTS))
     coarse = M3.extrude(section, height, slices, -twist, (sx, sy))
     fine = M3.extrude(section, height, 2 * slices, -twist, (sx, sy))
     acc.add(2.0 * abs(coarse.volume() - fine.volume()), rigorous=False)
@@ -285,7 +302,7 @@ def densify(section, n):
     """Splits long profile edges: the twisted side's error grows with the square of edge length."""
     polys = section.to_polygons()
     perimeter = sum(float(np.linalg.norm(b - a)) for a, b in polygon_edges(section))
-    longest = perimeter / max(64, n)
+    longest = perimeter / n
     out = []
     for poly in polys:
         pts = np.asarray(poly, dtype=np.float64)
@@ -318,7 +335,26 @@ def build_rotate_extrude(node, n, acc):
 
 
 def shells_of(solid):
-    return len(solid.decompose()) if not solid.is_empty() else 0
+    """Connected components of the triangles (manifold3d's decompose() is far slower for many)."""
+    if solid.is_empty():
+        return 0
+    mesh = solid.to_mesh()
+    tris = np.asarray(mesh.tri_verts, dtype=np.int64)
+    label = np.arange(len(mesh.vert_properties))
+    merge_from = np.asarray(mesh.merge_from_vert, dtype=np.int64)
+    if len(merge_from):
+        label[merge_from] = np.asarray(mesh.merge_to_vert, dtype=np.int64)
+    tris = label[tris]
+    label = np.arange(len(label))
+    while True:  # minimum-label propagation with pointer jumping
+        smallest = label[tris].min(axis=1)
+        new = label.copy()
+        np.minimum.at(new, tris.ravel(), np.repeat(smallest, 3))
+        new = new[new]
+        if np.array_equal(new, label):
+            break
+        label = new
+    return len(np.unique(label[tris]))
 
 
 def report(solid):
@@ -419,7 +455,7 @@ def choose_segments(tree, target, max_segments, max_triangles):
     counts = counts_for(hi)
     if triangles(counts) > max_triangles:
         counts = counts_for(lo)
-    capped = bound(counts) > target * volume0 * 1.0001
+    capped = bool(bound(counts) > target * volume0 * 1.0001)
     counts = {leaf: 4 * math.ceil(n / 4) for leaf, n in counts.items()}
     return (lambda leaf: counts.get(leaf, n0)), max(counts.values()), capped
 
@@ -450,8 +486,8 @@ def run_tree(args):
         "segments": n,
         "target": args.target,
         "capped": capped,
-        "volume_bound": bound,
-        "volume_bound_relative": bound / out["volume"] if out["volume"] > 0 else None,
+        "volume_bound": float(bound),
+        "volume_bound_relative": float(bound / out["volume"]) if out["volume"] > 0 else None,
         "bound_kind": "estimated" if acc.estimated > 0 else "rigorous",
         "leaves": acc.leaves,
         "seconds": time.perf_counter() - built,
