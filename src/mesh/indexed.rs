@@ -38,9 +38,10 @@ impl IndexedMesh {
         ]
     }
 
-    /// Signed volume by the divergence theorem (positive for an outward-oriented closed mesh).
+    /// Signed volume by the divergence theorem (positive for an outward-oriented closed mesh);
+    /// the sixfold volumes are summed before the one division, so a unit cube gives exactly 1.
     pub fn signed_volume(&self) -> f64 {
-        (0..self.triangles.len())
+        let sixfold: f64 = (0..self.triangles.len())
             .map(|i| {
                 let [a, b, c] = self.corners(i);
                 let cross = [
@@ -48,9 +49,10 @@ impl IndexedMesh {
                     b[2] * c[0] - b[0] * c[2],
                     b[0] * c[1] - b[1] * c[0],
                 ];
-                (a[0] * cross[0] + a[1] * cross[1] + a[2] * cross[2]) / 6.0
+                a[0] * cross[0] + a[1] * cross[1] + a[2] * cross[2]
             })
-            .sum()
+            .sum();
+        sixfold / 6.0
     }
 }
 

@@ -32,18 +32,48 @@ const CASES: &[(&str, i64, i64, f64)] = &[
     ("models/bracket", 9, 1, 1.0 / 200.0),
     ("models/csg-dice", 5, 1, 1.0 / 200.0),
     ("models/dice", 0, 1, 1.0 / 200.0),
-    ("fixtures/reference-models/cube_sphere_intersection", 0, 1, 1.0 / 200.0),
+    (
+        "fixtures/reference-models/cube_sphere_intersection",
+        0,
+        1,
+        1.0 / 200.0,
+    ),
     ("fixtures/reference-models/hollow_ball", -1, 2, 1.0 / 200.0),
     ("fixtures/reference-models/menger3", 1409, 1, 1.0 / 200.0),
-    ("fixtures/reference-models/sphere_minus_cube", -5, 6, 1.0 / 200.0),
+    (
+        "fixtures/reference-models/sphere_minus_cube",
+        -5,
+        6,
+        1.0 / 200.0,
+    ),
     ("fixtures/reference-models/steinmetz2", 0, 1, 1.0 / 200.0),
     // 0.01 thick in a 14-unit diagonal: T = 0.0035.
     ("fixtures/reference-models/thin_wall", 0, 1, 1.0 / 4000.0),
     ("fixtures/reference-models/torus_R2_r05", 1, 1, 1.0 / 200.0),
-    ("fixtures/reference-models/union_shared_face", 0, 1, 1.0 / 200.0),
-    ("fixtures/reference-models/union_two_spheres", 0, 1, 1.0 / 200.0),
-    ("fixtures/reference-models/coincident_difference", 0, 1, 1.0 / 200.0),
-    ("tests/reference/models/two_disjoint_spheres", -1, 2, 1.0 / 200.0),
+    (
+        "fixtures/reference-models/union_shared_face",
+        0,
+        1,
+        1.0 / 200.0,
+    ),
+    (
+        "fixtures/reference-models/union_two_spheres",
+        0,
+        1,
+        1.0 / 200.0,
+    ),
+    (
+        "fixtures/reference-models/coincident_difference",
+        0,
+        1,
+        1.0 / 200.0,
+    ),
+    (
+        "tests/reference/models/two_disjoint_spheres",
+        -1,
+        2,
+        1.0 / 200.0,
+    ),
     ("tests/reference/models/partial_revolve", 1, 1, 1.0 / 200.0),
 ];
 
@@ -93,13 +123,30 @@ fn check(which: &str) {
         s["shells"],
         s["volume"]
     );
-    assert_eq!(s["status"], "NoError", "{name}: manifold3d status of our STL");
+    assert_eq!(
+        s["status"], "NoError",
+        "{name}: manifold3d status of our STL"
+    );
     assert_eq!(i(&s, "triangles"), i(&j, "triangles"), "{name}: triangles");
     assert_eq!(i(&s, "genus"), genus, "{name}: genus of our STL");
     assert_eq!(i(&s, "shells"), shells, "{name}: shells of our STL");
-    assert_eq!(i(&reference, "genus"), genus, "{name}: manifold3d's own genus");
-    assert_eq!(i(&reference, "shells"), shells, "{name}: manifold3d's own shells");
-    assert_eq!(i(&j, "genus"), genus, "{name}: csgkit's reported genus");
+    assert_eq!(
+        i(&reference, "genus"),
+        genus,
+        "{name}: manifold3d's own genus"
+    );
+    assert_eq!(
+        i(&reference, "shells"),
+        shells,
+        "{name}: manifold3d's own shells"
+    );
+    // csgkit reports the sum of the shells' genera; manifold3d's Genus() is that minus
+    // (shells − 1), from its one Euler characteristic over all shells.
+    assert_eq!(
+        i(&j, "genus"),
+        genus + shells - 1,
+        "{name}: csgkit's reported genus (sum over shells)"
+    );
     assert_eq!(i(&j, "shells"), shells, "{name}: csgkit's reported shells");
 
     let v = f(&s, "volume");
@@ -147,6 +194,16 @@ fn root_bbox(model: &std::path::Path, tag: &str) -> ([f64; 3], [f64; 3]) {
     )
 }
 
+macro_rules! slow_mesh_cases {
+    ($($test:ident => $name:literal),* $(,)?) => {$(
+        #[test]
+        #[ignore = "minutes of CPU: run by tests/reference/run-slow"]
+        fn $test() {
+            check($name);
+        }
+    )*};
+}
+
 macro_rules! mesh_cases {
     ($($test:ident => $name:literal),* $(,)?) => {$(
         #[test]
@@ -162,14 +219,17 @@ mesh_cases! {
     dice => "models/dice",
     cube_sphere_intersection => "fixtures/reference-models/cube_sphere_intersection",
     hollow_ball => "fixtures/reference-models/hollow_ball",
-    menger3 => "fixtures/reference-models/menger3",
     sphere_minus_cube => "fixtures/reference-models/sphere_minus_cube",
     steinmetz2 => "fixtures/reference-models/steinmetz2",
-    thin_wall => "fixtures/reference-models/thin_wall",
     torus => "fixtures/reference-models/torus_R2_r05",
     union_shared_face => "fixtures/reference-models/union_shared_face",
     union_two_spheres => "fixtures/reference-models/union_two_spheres",
     coincident_difference => "fixtures/reference-models/coincident_difference",
     two_disjoint_spheres => "tests/reference/models/two_disjoint_spheres",
+}
+
+slow_mesh_cases! {
+    menger3 => "fixtures/reference-models/menger3",
+    thin_wall => "fixtures/reference-models/thin_wall",
     partial_revolve => "tests/reference/models/partial_revolve",
 }
