@@ -11,6 +11,7 @@
 //! on user input; only the command line prints.
 
 pub mod accel;
+pub mod bench;
 pub mod csg;
 pub mod io;
 pub mod lang;

@@ -51,6 +51,8 @@ enum Command {
     /// Progressive: passes of samples per pixel until --spp or --time-limit. Prints rays
     /// traced, rays per second, seconds and the samples per pixel reached.
     Render(cli::render::RenderArgs),
+    /// Measure the exact tracer: `csgkit bench trace` prints primary rays per second.
+    Bench(cli::bench::BenchArgs),
 }
 
 #[derive(clap::Args, Debug)]
@@ -122,6 +124,7 @@ fn main() -> ExitCode {
         Command::Volume(args) => volume(&args),
         Command::Check(args) => cli::check::run(&args),
         Command::Render(args) => cli::render::run(&args),
+        Command::Bench(args) => cli::bench::run(&args),
     }
 }
 
