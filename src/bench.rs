@@ -212,8 +212,7 @@ mod tests {
         let view = OrthoView::new(&tree.bbox().unwrap(), 128, ViewDirection::Oblique);
         let fraction = frame_hits(&tracer, &view) as f64 / view.rays() as f64;
         let px = view.side / 128.0;
-        let bound =
-            (2.0 * std::f64::consts::PI * px / 2f64.sqrt() + px * px) / (view.side * view.side);
+        let bound = (2.0 * PI * px / 2f64.sqrt() + PI * px * px / 2.0) / (view.side * view.side);
         assert!(
             (fraction - PI / 12.0).abs() <= bound,
             "{fraction} vs {} ± {bound}",
