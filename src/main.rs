@@ -59,6 +59,8 @@ enum Command {
     Mesh(cli::mesh::MeshArgs),
     /// Sweep an accuracy knob and report what it costs (table, and a chart with -o).
     Study(cli::study::StudyArgs),
+    /// Measure the exact tracer: `csgkit bench trace` prints primary rays per second.
+    Bench(cli::bench::BenchArgs),
 }
 
 #[derive(clap::Args, Debug)]
@@ -132,6 +134,7 @@ fn main() -> ExitCode {
         Command::Render(args) => cli::render::run(&args),
         Command::Mesh(args) => cli::mesh::run(&args),
         Command::Study(args) => cli::study::run(&args),
+        Command::Bench(args) => cli::bench::run(&args),
     }
 }
 
