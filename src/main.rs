@@ -196,6 +196,13 @@ fn tree(args: &TreeArgs) -> ExitCode {
 }
 
 /// Lowers the model for the consumers, printing the error report if it cannot be.
+/// The model and its lowered tree, with every diagnostic reported; `None` after an error.
+fn load_lowered(path: &Path, quiet: bool) -> Option<(Model, csgkit::csg::LoweredTree)> {
+    let model = load(path, quiet, None)?;
+    let tree = lowered(&model)?;
+    Some((model, tree))
+}
+
 fn lowered(model: &Model) -> Option<csgkit::csg::LoweredTree> {
     match lower::lower(&model.tree) {
         Ok(l) => Some(l),
@@ -239,10 +246,7 @@ fn volume(args: &VolumeArgs) -> ExitCode {
         );
         return ExitCode::from(2);
     }
-    let Some(model) = load(&args.model, args.quiet, None) else {
-        return ExitCode::from(1);
-    };
-    let Some(tree) = lowered(&model) else {
+    let Some((model, tree)) = load_lowered(&args.model, args.quiet) else {
         return ExitCode::from(1);
     };
     if tree.dimension() == 2 {

@@ -111,10 +111,7 @@ pub fn run(args: &RenderArgs) -> ExitCode {
         eprintln!("error: {e}");
         return ExitCode::from(2);
     }
-    let Some(model) = crate::load(&args.model, args.quiet, None) else {
-        return ExitCode::from(1);
-    };
-    let Some(tree) = crate::lowered(&model) else {
+    let Some((model, tree)) = crate::load_lowered(&args.model, args.quiet) else {
         return ExitCode::from(1);
     };
     if tree.dimension() == 2 {

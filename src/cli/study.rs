@@ -60,10 +60,7 @@ fn mesh(args: &StudyMeshArgs) -> ExitCode {
         eprintln!("error: --steps must be at least 2");
         return ExitCode::from(2);
     }
-    let Some(model) = crate::load(&args.model, args.quiet, None) else {
-        return ExitCode::from(1);
-    };
-    let Some(tree) = crate::lowered(&model) else {
+    let Some((model, tree)) = crate::load_lowered(&args.model, args.quiet) else {
         return ExitCode::from(1);
     };
     let Some(bbox) = tree.bbox().filter(|b| !b.is_empty()) else {

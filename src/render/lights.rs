@@ -317,14 +317,7 @@ impl Emitter {
                     return None;
                 }
                 let front = den < 0.0;
-                (
-                    t,
-                    if front || *two_sided {
-                        *radiance
-                    } else {
-                        DVec3::ZERO
-                    },
-                )
+                (t, facing_radiance(front, *two_sided, *radiance))
             }
             Emitter::Disk {
                 center,
@@ -342,14 +335,7 @@ impl Emitter {
                     return None;
                 }
                 let front = den < 0.0;
-                (
-                    t,
-                    if front || *two_sided {
-                        *radiance
-                    } else {
-                        DVec3::ZERO
-                    },
-                )
+                (t, facing_radiance(front, *two_sided, *radiance))
             }
             Emitter::Sphere {
                 center,
@@ -549,6 +535,15 @@ pub fn studio_rig(bbox: &Aabb3) -> Vec<Light> {
             DVec3::ONE,
         ),
     ]
+}
+
+/// What a flat emitter sends toward a ray that meets its front (or back) side.
+fn facing_radiance(front: bool, two_sided: bool, radiance: DVec3) -> DVec3 {
+    if front || two_sided {
+        radiance
+    } else {
+        DVec3::ZERO
+    }
 }
 
 #[cfg(test)]
