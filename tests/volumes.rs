@@ -18,11 +18,20 @@ fn analytic_volume(name: &str) -> f64 {
     json["models"][name]["analytic_volume"].as_f64().unwrap()
 }
 
-/// Checks one reference model at relative tolerance `tol`.
+/// Checks one reference model at relative tolerance `tol` against its analytic volume.
 fn check(name: &str, tol: f64) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/reference-models");
-    let path = dir.join(format!("{name}.scad"));
-    let model = csgkit::lang::load_file(&path, &csgkit::lang::LoadOptions::default()).unwrap();
+    let model = csgkit::lang::load_file(
+        &dir.join(format!("{name}.scad")),
+        &csgkit::lang::LoadOptions::default(),
+    )
+    .unwrap();
+    check_model(name, &model, analytic_volume(name), tol);
+}
+
+/// Requires the run to converge, the true error to lie within the estimate (up to f64's
+/// 1e-12 floor) and within the tolerance; returns the relative error.
+fn check_model(name: &str, model: &csgkit::lang::Model, exact: f64, tol: f64) -> f64 {
     assert!(!model.failed, "{name} did not evaluate");
     let tree = csgkit::csg::lower(&model.tree).unwrap();
     let tracer = Tracer::new(&tree).unwrap();
@@ -31,7 +40,6 @@ fn check(name: &str, tol: f64) {
         ..Accuracy::default()
     };
     let m = mass_properties(&tracer, &tree.bbox().unwrap(), &accuracy, |_| {});
-    let exact = analytic_volume(name);
     let err = (m.volume - exact).abs();
     println!(
         "{name}: {} vs {exact}, error {:.2e} relative, estimate {:.2e}, {} rays",
@@ -47,10 +55,11 @@ fn check(name: &str, tol: f64) {
         m.volume_error
     );
     assert!(
-        err <= tol * exact + 1e-12 * exact,
+        err <= tol * exact,
         "{name}: relative error {:e}",
         err / exact
     );
+    err / exact
 }
 
 #[test]
@@ -129,41 +138,14 @@ fn l_shaped_linear_extrude() {
 }
 
 /// Volume of OpenSCAD source at relative tolerance `tol`, checked against `exact` as
-/// [`check`] does; returns the relative error.
+/// [`check_model`] does; returns the relative error.
 fn check_source(name: &str, src: &str, exact: f64, tol: f64) -> f64 {
     let model = csgkit::lang::load_source(
         Path::new("test.scad"),
         src.to_string(),
         &csgkit::lang::LoadOptions::default(),
     );
-    assert!(!model.failed, "{name} did not evaluate");
-    let tree = csgkit::csg::lower(&model.tree).unwrap();
-    let tracer = Tracer::new(&tree).unwrap();
-    let accuracy = Accuracy {
-        tolerance: tol,
-        ..Accuracy::default()
-    };
-    let m = mass_properties(&tracer, &tree.bbox().unwrap(), &accuracy, |_| {});
-    let err = (m.volume - exact).abs();
-    println!(
-        "{name}: {} vs {exact}, error {:.2e} relative, estimate {:.2e}, {} rays",
-        m.volume,
-        err / exact,
-        m.volume_error / exact,
-        m.rays
-    );
-    assert!(m.converged, "{name}: did not converge");
-    assert!(
-        err <= m.volume_error + 1e-12 * exact,
-        "{name}: error {err:e} exceeds the estimate {:e}",
-        m.volume_error
-    );
-    assert!(
-        err <= tol * exact,
-        "{name}: relative error {:e}",
-        err / exact
-    );
-    err / exact
+    check_model(name, &model, exact, tol)
 }
 
 #[test]
