@@ -2,23 +2,16 @@
 //! materials given per leaf, and cameras.
 #![allow(dead_code)]
 
-use std::path::Path;
-
 use csgkit::csg::lowered::LoweredTree;
-use csgkit::lang::{LoadOptions, load_source};
 use csgkit::scene::{Camera, Light, Material, Scene};
 use glam::DVec3;
 
+#[path = "../trace_common/mod.rs"]
+mod trace_common;
+
 /// Evaluates and lowers OpenSCAD source; panics on errors.
-pub fn lowered(src: &str) -> LoweredTree {
-    let model = load_source(
-        Path::new("test.scad"),
-        src.to_string(),
-        &LoadOptions::default(),
-    );
-    assert!(!model.failed, "model failed: {:?}", model.errors().next());
-    csgkit::csg::lower(&model.tree).expect("lowering")
-}
+#[allow(unused_imports)] // not every render test lowers source
+pub use trace_common::lowered;
 
 /// A scene with one material per leaf (by leaf index) and the given lights.
 pub fn scene(
