@@ -282,7 +282,12 @@ fn volume(args: &VolumeArgs) -> ExitCode {
     let start = std::time::Instant::now();
     let bar = progress_bar(args.quiet, "rays");
     let props = match tree.bbox().filter(|b| !b.is_empty()) {
-        Some(bbox) => mass_properties(&tracer, &bbox, &accuracy, |rays| bar.set_position(rays)),
+        Some(bbox) => mass_properties(
+            &csgkit::props::ExactSolid::new(&tracer),
+            &bbox,
+            &accuracy,
+            |rays| bar.set_position(rays),
+        ),
         None => csgkit::props::MassProperties::empty(),
     };
     bar.finish_and_clear();

@@ -223,22 +223,6 @@ fn check(name: &str, caps: Caps, tolerance: f64, max_rays: u64, compare_volume: 
     );
 }
 
-/// Known bug (issue 3): the nested quadrature of `csgkit volume` returns 0.7028033 for this
-/// model (six caps, 6πh²(3r−h)/3 = 0.7037168) with an estimate of 1e-6 at every tolerance
-/// from 1e-3 to 1e-6: 1.3e-3 low. Kept here, failing, until the quadrature is fixed.
-#[test]
-#[ignore = "known bug in the volume quadrature (issue 3): 1.3e-3 low with a 1e-6 estimate"]
-fn sphere_minus_cube() {
-    let slow = find("sphere_minus_cube").slow_volume;
-    check(
-        "sphere_minus_cube",
-        FAST_CAPS,
-        FAST_TOLERANCE,
-        FAST_MAX_RAYS,
-        !slow,
-    );
-}
-
 macro_rules! fast_cases {
     ($($test:ident => $name:literal),* $(,)?) => {$(
         #[test]
@@ -256,6 +240,8 @@ fast_cases! {
     glass_lens => "glass-lens",
     showcase => "showcase",
     csg_dice => "csg-dice",
+    // Six caps: the rims are slivers narrower than the nodes (once 1.3e-3 low, issue 3).
+    sphere_minus_cube => "sphere_minus_cube",
     dice => "dice",
     sphere_grid => "sphere-grid",
     coincident_difference => "coincident_difference",

@@ -63,7 +63,12 @@ fn dice_volume_within_the_sag_bound_of_the_exact_volume() {
         tolerance: 1e-5,
         ..Default::default()
     };
-    let props = csgkit::props::mass_properties(&tracer, &bbox, &accuracy, |_| {});
+    let props = csgkit::props::mass_properties(
+        &csgkit::props::ExactSolid::new(&tracer),
+        &bbox,
+        &accuracy,
+        |_| {},
+    );
     let out = csgkit::mesh::mesh_solid(
         &tree,
         &csgkit::mesh::MeshOptions {

@@ -39,7 +39,12 @@ fn check_model(name: &str, model: &csgkit::lang::Model, exact: f64, tol: f64) ->
         tolerance: tol,
         ..Accuracy::default()
     };
-    let m = mass_properties(&tracer, &tree.bbox().unwrap(), &accuracy, |_| {});
+    let m = mass_properties(
+        &csgkit::props::ExactSolid::new(&tracer),
+        &tree.bbox().unwrap(),
+        &accuracy,
+        |_| {},
+    );
     let err = (m.volume - exact).abs();
     println!(
         "{name}: {} vs {exact}, error {:.2e} relative, estimate {:.2e}, {} rays",
@@ -115,6 +120,24 @@ fn cylinder() {
 #[test]
 fn cone() {
     check("cone_r1_r0_h1", 1e-4);
+}
+
+#[test]
+fn sphere_minus_cube_six_caps() {
+    // Six caps of height 0.2: near each cap's rim the rows of rays see only a sliver,
+    // narrower than the quadrature's nodes; missing it made the volume 1.3e-3 low.
+    check("sphere_minus_cube", 1e-6);
+}
+
+#[test]
+fn one_cap_cut_by_a_large_box() {
+    // Sphere(1) minus everything below z = 0.8: one cap, πh²(3r − h)/3 with h = 0.2. The
+    // box reaches far past the sphere, so the volume's box is the sphere's, and the rows
+    // along y near the rim see a sliver thinner than the nodes (one axis alone went wrong).
+    let src = "difference() { sphere(1); translate([-5, -5, -10]) cube([10, 10, 10.8]); }";
+    let h = 0.2f64;
+    let exact = std::f64::consts::PI * h * h * (3.0 - h) / 3.0;
+    check_source("one cap", src, exact, 1e-6);
 }
 
 #[test]

@@ -96,7 +96,15 @@ pub fn exact_volume(tree: &csgkit::csg::LoweredTree) -> Option<f64> {
         max_rays: 100_000_000,
         ..Default::default()
     };
-    Some(csgkit::props::mass_properties(&tracer, &bbox, &accuracy, |_| {}).volume)
+    Some(
+        csgkit::props::mass_properties(
+            &csgkit::props::ExactSolid::new(&tracer),
+            &bbox,
+            &accuracy,
+            |_| {},
+        )
+        .volume,
+    )
 }
 
 pub fn run(args: &MeshArgs) -> ExitCode {

@@ -22,6 +22,7 @@ pub use grid::{mass_properties_at, mass_properties_grid};
 
 use crate::csg::bounds::Aabb3;
 use crate::csg::lowered::LeafId;
+use crate::sdf::{PruneMode, Pruned, Tape};
 use crate::trace::{Intervals, Ray};
 use glam::DVec3;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -35,7 +36,17 @@ pub trait RayIntervals: Sync {
     fn faceted(&self, _leaf: LeafId) -> bool {
         false
     }
+    /// A test of whether no solid lies in a box inside `region` (`true`: proven empty), or
+    /// `None` if this solid cannot bound itself over boxes (then empty stretches between
+    /// quadrature nodes are not searched for features the nodes missed). The test may
+    /// prepare itself for the region (prune what cannot matter there).
+    fn emptiness_test<'s>(&'s self, _region: &Aabb3) -> Option<EmptinessTest<'s>> {
+        None
+    }
 }
+
+/// See [`RayIntervals::emptiness_test`].
+pub type EmptinessTest<'s> = Box<dyn Fn(&Aabb3) -> bool + 's>;
 
 impl<F: Fn(&Ray, &mut Intervals) + Sync> RayIntervals for F {
     fn intervals(&self, ray: &Ray, out: &mut Intervals) {
@@ -55,6 +66,72 @@ impl RayIntervals for crate::trace::Tracer<'_> {
                 Primitive::Box { .. } | Primitive::Polyhedron { .. }
             )
         })
+    }
+}
+
+/// The exact solid as the quadrature wants it: the tracer's intervals, with the distance
+/// field's bound over boxes to search the stretches where no node saw solid.
+pub struct ExactSolid<'a, 't> {
+    tracer: &'a crate::trace::Tracer<'t>,
+    field: crate::sdf::DistanceField,
+}
+
+impl<'a, 't> ExactSolid<'a, 't> {
+    pub fn new(tracer: &'a crate::trace::Tracer<'t>) -> ExactSolid<'a, 't> {
+        ExactSolid {
+            tracer,
+            field: crate::sdf::DistanceField::new(tracer.tree()),
+        }
+    }
+}
+
+impl RayIntervals for ExactSolid<'_, '_> {
+    fn intervals(&self, ray: &Ray, out: &mut Intervals) {
+        RayIntervals::intervals(self.tracer, ray, out)
+    }
+    fn faceted(&self, leaf: LeafId) -> bool {
+        RayIntervals::faceted(self.tracer, leaf)
+    }
+    fn emptiness_test<'s>(&'s self, region: &Aabb3) -> Option<EmptinessTest<'s>> {
+        Some(match self.field.tape().prune(region, PruneMode::Sign) {
+            Pruned::Empty => Box::new(|_| true),
+            Pruned::Full => Box::new(|_| false),
+            Pruned::Tape(tape) => Box::new(move |b| self.bound_positive(&tape, b, SPLITS)),
+        })
+    }
+}
+
+/// Halvings of a box [`ExactSolid::proves_empty`] may make: an interval bound loses the
+/// dependence between a long box's parts (a ray through a hole of a difference is outside
+/// one child on one stretch and inside the other on the next), which pieces recover.
+const SPLITS: u32 = 3;
+
+impl ExactSolid<'_, '_> {
+    /// Whether the field is positive over `aabb`, by its bound over the box or, failing
+    /// that, over both halves of its longest side, `splits` times deep; the halves are
+    /// bounded with the tape pruned to their parent (sign-preserving), so the leaves that
+    /// cannot matter there are not evaluated again.
+    fn bound_positive(&self, tape: &Tape<'_>, aabb: &Aabb3, splits: u32) -> bool {
+        if tape.bound(aabb).is_positive() {
+            return true;
+        }
+        if splits == 0 {
+            return false;
+        }
+        let tape = match tape.prune(aabb, PruneMode::Sign) {
+            Pruned::Empty => return true,
+            Pruned::Tape(t) => t,
+            Pruned::Full => return false,
+        };
+        let size = aabb.size();
+        let k = size.max_element();
+        let axis = (0..3).find(|&i| size[i] == k).unwrap_or(0);
+        let mid = 0.5 * (aabb.min[axis] + aabb.max[axis]);
+        let (mut left_max, mut right_min) = (aabb.max, aabb.min);
+        left_max[axis] = mid;
+        right_min[axis] = mid;
+        self.bound_positive(&tape, &Aabb3::new(aabb.min, left_max), splits - 1)
+            && self.bound_positive(&tape, &Aabb3::new(right_min, aabb.max), splits - 1)
     }
 }
 

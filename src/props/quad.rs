@@ -56,6 +56,12 @@ pub(crate) trait Piecewise: Sync {
     fn exhausted(&self) -> bool {
         false
     }
+    /// A point of another signature strictly inside `(x0, x1)`, a piece of signature `sig`
+    /// whose nodes all agreed, if a search beyond the nodes finds one (a feature narrower
+    /// than the nodes' spacing). By default no search is made.
+    fn hidden(&self, _sig: &Self::Sig, _x0: f64, _x1: f64) -> Option<Point<Self::Sig>> {
+        None
+    }
 }
 
 /// How hard to work.
@@ -344,7 +350,13 @@ impl<F: Piecewise> Ctx<'_, F> {
     fn piece(&self, p: Piece<F::Sig>, splits: u32) -> PieceResult<F::Sig> {
         let (m, h) = (0.5 * (p.x0 + p.x1), 0.5 * (p.x1 - p.x0));
         let budget = 8 * self.set.samples as u32 + 64;
-        match self.gk(&p, m, h, 0.0, std::f64::consts::PI, 0, [f64::INFINITY; 2]) {
+        let integrated = self
+            .gk(&p, m, h, 0.0, std::f64::consts::PI, 0, [f64::INFINITY; 2])
+            .and_then(|o| match self.f.hidden(&p.left.sig, p.left.x, p.right.x) {
+                Some(hidden) => Err(hidden),
+                None => Ok(o),
+            });
+        match integrated {
             Ok(o) => (o, vec![(p.left.sig, 2.0 * h)]),
             Err(hidden) if splits < 32 && self.splits.fetch_add(1, Ordering::Relaxed) < budget => {
                 // A feature between the samples: split the piece at the node that saw it.

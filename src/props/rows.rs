@@ -64,6 +64,10 @@ fn consistent(p: &RaySig, q: &RaySig, du: f64, scale: f64) -> bool {
     })
 }
 
+/// Levels of halving of an empty stretch where the field's bound proves neither half
+/// empty (see [`Axis::search_empty`]).
+const BLIND_LEVELS: u32 = 4;
+
 /// Shared by the rows of one axis: the solid, the geometry of the rays and the budget.
 pub(crate) struct Axis<'a, S: RayIntervals> {
     pub solid: &'a S,
@@ -79,6 +83,11 @@ pub(crate) struct Axis<'a, S: RayIntervals> {
     pub max_rays: u64,
     /// The size of the box, for rounding tolerances.
     pub scale: f64,
+    /// The extent of the box along the rays.
+    pub depth: (f64, f64),
+    /// Empty pieces narrower than this are not searched for hidden features (what such a
+    /// feature can add is below the tolerance's floor).
+    pub search_floor: [f64; 2],
 }
 
 impl<S: RayIntervals> Axis<'_, S> {
@@ -88,6 +97,64 @@ impl<S: RayIntervals> Axis<'_, S> {
 
     fn exhausted(&self) -> bool {
         self.rays.load(Ordering::Relaxed) > self.max_rays
+    }
+
+    /// The box of rays with `u` in `u` and `v` in `v`, over the whole depth.
+    fn slab(&self, u: (f64, f64), v: (f64, f64)) -> Aabb3 {
+        let (iu, iv) = self.dims();
+        let (mut lo, mut hi) = (DVec3::ZERO, DVec3::ZERO);
+        (lo[self.axis], hi[self.axis]) = self.depth;
+        (lo[iu], hi[iu]) = u;
+        (lo[iv], hi[iv]) = v;
+        Aabb3::new(lo, hi)
+    }
+
+    /// Searches the empty range `(x0, x1)` of a row or plane for solid the nodes missed: a
+    /// part the field's bound proves empty is done; any other is probed at its middle
+    /// (by `probe`) and halved. Where the bound proves one half empty, the search follows
+    /// the other half down to `floor` (a boundary the bound sees: the chain costs one probe
+    /// per halving); where it proves neither, it goes [`BLIND_LEVELS`] levels deep only (the
+    /// bound of a long thin box can be too loose to prove anything, and probing such a
+    /// stretch to the floor would cost 2^levels rays). The first probe that differs from
+    /// `sig` is returned. Without a bound of the field nothing is searched.
+    fn search_empty<P: PartialEq>(
+        &self,
+        sig: &P,
+        x0: f64,
+        x1: f64,
+        floor: f64,
+        slab: &dyn Fn(f64, f64) -> Aabb3,
+        probe: &dyn Fn(f64) -> Point<P>,
+    ) -> Option<Point<P>> {
+        let empty = self.solid.emptiness_test(&slab(x0, x1))?;
+        let may_hold = |a: f64, b: f64| !empty(&slab(a, b));
+        if !may_hold(x0, x1) {
+            return None;
+        }
+        let mut stack = vec![(x0, x1, BLIND_LEVELS)];
+        while let Some((a, b, blind)) = stack.pop() {
+            let m = 0.5 * (a + b);
+            if self.exhausted() || b - a <= floor || m <= a || m >= b {
+                continue;
+            }
+            let p = probe(m);
+            if p.sig != *sig {
+                return Some(p);
+            }
+            let (left, right) = (may_hold(a, m), may_hold(m, b));
+            let blind = if left && right { blind - 1 } else { blind };
+            if blind == 0 {
+                continue;
+            }
+            // Left half searched first (popped last pushed).
+            if right {
+                stack.push((m, b, blind));
+            }
+            if left {
+                stack.push((a, m, blind));
+            }
+        }
+        None
     }
 
     /// One ray at `(u, v)`: chord length, moment, area weight and the crossings' leaves.
@@ -160,6 +227,21 @@ impl<S: RayIntervals> Piecewise for Row<'_, '_, S> {
     fn exhausted(&self) -> bool {
         self.axis.exhausted()
     }
+    fn hidden(&self, sig: &RaySig, x0: f64, x1: f64) -> Option<Point<RaySig>> {
+        if !sig.leaves.is_empty() {
+            return None;
+        }
+        let v = self.v;
+        let a = self.axis;
+        a.search_empty(
+            sig,
+            x0,
+            x1,
+            a.search_floor[0],
+            &|u0, u1| a.slab((u0, u1), (v, v)),
+            &|u| a.ray(u, v),
+        )
+    }
 }
 
 /// The row integrals as a function of `v`; the signature of a row is the signature of
@@ -172,12 +254,14 @@ impl<S: RayIntervals> Piecewise for Plane<'_, '_, S> {
         let row = Row { axis: self.0, v };
         let (u0, u1) = self.0.u;
         let (o, pieces) = quad::integrate_with_signature(&row, u0, u1, &self.0.row);
-        // Pieces narrower than rounding can decide (where two crossings change leaves at
-        // the same point, as a ray through a circle of two surfaces) are not structure.
+        // Pieces narrower than the search for hidden features resolves are not structure:
+        // whether a row sees one depends on where its nodes fall, and a plane signature
+        // that flickers with it would cut the plane into needless pieces (what such a
+        // piece adds is below the row's tolerance).
         let mut sig: Vec<RaySig> = Vec::with_capacity(pieces.len());
         let mut dropped = false;
         for (s, width) in pieces {
-            if width <= 1e-9 * (u1 - u0) {
+            if width <= 10.0 * self.0.search_floor[0] {
                 dropped = true;
             } else if !(dropped && sig.last() == Some(&s)) {
                 sig.push(RaySig {
@@ -204,6 +288,20 @@ impl<S: RayIntervals> Piecewise for Plane<'_, '_, S> {
     }
     fn exhausted(&self) -> bool {
         self.0.exhausted()
+    }
+    fn hidden(&self, sig: &Vec<RaySig>, x0: f64, x1: f64) -> Option<Point<Vec<RaySig>>> {
+        if !sig.iter().all(|s| s.leaves.is_empty()) {
+            return None;
+        }
+        let a = self.0;
+        a.search_empty(
+            sig,
+            x0,
+            x1,
+            a.search_floor[1],
+            &|v0, v1| a.slab(a.u, (v0, v1)),
+            &|v| self.eval(v),
+        )
     }
 }
 
@@ -264,6 +362,10 @@ impl<S: RayIntervals> Axis<'_, S> {
             rays,
             max_rays,
             scale: size.max_element(),
+            depth: (bbox.min[axis] - pad(axis), bbox.max[axis] + pad(axis)),
+            // A feature narrower than this adds at most a 1e-2·tol share of the row (of
+            // the plane) to it: width × depth against the row's wu × depth.
+            search_floor: [1e-2 * tol * wu, 1e-2 * tol * wv],
         }
     }
 

@@ -49,6 +49,9 @@ pub(crate) struct LeafField {
     bbox: Aabb3,
     /// An exact sphere: its world centre and radius (for exact ranges over boxes).
     ball: Option<(DVec3, f64)>,
+    /// An exact box square to the world axes: its world centre and half-size (for exact
+    /// ranges over boxes).
+    aligned_box: Option<(DVec3, DVec3)>,
     exact: bool,
     local: Local,
 }
@@ -105,6 +108,9 @@ impl LeafField {
                 hi: far - radius + pad,
             };
         }
+        if let Some((centre, half)) = self.aligned_box {
+            return aligned_box_range(b, centre, half, base);
+        }
         let v = self.distance(c);
         if !v.is_finite() {
             return ValueRange::point(v);
@@ -124,6 +130,29 @@ impl LeafField {
     }
 }
 
+/// The range of the exact distance of the box `centre ± half` over the box `b`: above, the
+/// largest value is at a corner (the field is convex); below, the gap between the boxes
+/// when they are apart, else minus the deepest a point of `b` can be, bounded axis by axis
+/// (a point's depth is its least depth over the axes, and each axis's depth is largest at
+/// the point of `b` nearest the centre along it).
+fn aligned_box_range(b: &Aabb3, centre: DVec3, half: DVec3, base: f64) -> ValueRange {
+    let (lo, hi) = (b.min - centre, b.max - centre);
+    let far = lo.abs().max(hi.abs());
+    let outside = (far - half).max(DVec3::ZERO).length() + (far - half).max_element().min(0.0);
+    let near = lo.max(-hi).max(DVec3::ZERO);
+    let gap = (near - half).max(DVec3::ZERO).length();
+    let lowest = if gap > 0.0 {
+        gap
+    } else {
+        -(half - near).min_element()
+    };
+    let pad = 1e-12 * (far.max_element() + half.max_element() + base);
+    ValueRange {
+        lo: lowest - pad,
+        hi: outside + pad,
+    }
+}
+
 impl DistanceField {
     /// Prepares the field of `tree` (an empty or 2D model has no solid: `+∞` everywhere).
     pub fn new(tree: &LoweredTree) -> DistanceField {
@@ -139,12 +168,27 @@ impl DistanceField {
                     .sphere_radius()
                     .filter(|_| exact)
                     .map(|r| (l.world_from_local.translation, r * factor));
+                let m = l.world_from_local.matrix3;
+                let diagonal = m.x_axis.y == 0.0
+                    && m.x_axis.z == 0.0
+                    && m.y_axis.x == 0.0
+                    && m.y_axis.z == 0.0
+                    && m.z_axis.x == 0.0
+                    && m.z_axis.y == 0.0;
+                let aligned_box = match &local {
+                    Local::Box { half } if exact && diagonal => Some((
+                        l.world_from_local.translation,
+                        *half * DVec3::new(m.x_axis.x, m.y_axis.y, m.z_axis.z).abs(),
+                    )),
+                    _ => None,
+                };
                 LeafField {
                     local_from_world: l.local_from_world,
                     factor,
                     guard: !exact,
                     bbox: l.bbox,
                     ball,
+                    aligned_box,
                     exact,
                     local,
                 }
@@ -262,4 +306,45 @@ pub fn signed_distance(tree: &LoweredTree, p: DVec3) -> f64 {
 /// The signed distance of the subtree at `node` (as [`signed_distance`]).
 pub fn node_distance(tree: &LoweredTree, node: NodeId, p: DVec3) -> f64 {
     DistanceField::new(tree).node_distance(node, p)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sdf::primitives::box_distance;
+
+    /// The range over a box holds every value of the box's distance inside it, and is
+    /// attained (to rounding) at its nearest and farthest points: the bound is exact.
+    #[test]
+    fn aligned_box_range_is_exact() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
+        };
+        let (centre, half) = (DVec3::new(0.3, -0.2, 0.1), DVec3::new(0.8, 0.5, 1.2));
+        for _ in 0..2000 {
+            let (a, b) = (DVec3::new(rnd(), rnd(), rnd()), DVec3::new(rnd(), rnd(), rnd()));
+            let aabb = Aabb3::new(a.min(b), a.max(b));
+            let r = aligned_box_range(&aabb, centre, half, 1.0);
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for i in 0..=8 {
+                for j in 0..=8 {
+                    for k in 0..=8 {
+                        let t = DVec3::new(i as f64, j as f64, k as f64) / 8.0;
+                        let d = box_distance(aabb.min + t * aabb.size() - centre, half);
+                        assert!(r.contains(d), "{d} outside {r:?} over {aabb:?}");
+                        lo = lo.min(d);
+                        hi = hi.max(d);
+                    }
+                }
+            }
+            // The farthest value is at a corner (sampled); the nearest at the point of
+            // the box nearest the centre axis by axis, within a sample step of the grid.
+            assert!((r.hi - hi).abs() < 1e-9, "hi {} vs sampled {hi}", r.hi);
+            assert!(r.lo <= lo + 1e-12 && lo - r.lo <= aabb.size().length() / 8.0);
+        }
+    }
 }
