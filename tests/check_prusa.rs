@@ -44,53 +44,6 @@ use check_common::*;
 use csgkit::io::stl::write_stl;
 use csgkit::mesh::IndexedMesh;
 
-/// The keys of `prusa-slicer --info` that report a repair.
-const REPAIRS: [&str; 6] = [
-    "degenerate_facets",
-    "edges_fixed",
-    "facets_removed",
-    "facets_added",
-    "facets_reversed",
-    "backwards_edges",
-];
-
-/// `prusa-slicer --info FILE` as a map of its `key = value` lines.
-fn prusa_info(file: &Path) -> BTreeMap<String, String> {
-    let out = Command::new("prusa-slicer")
-        .arg("--info")
-        .arg(file)
-        .output();
-    let out = match out {
-        Ok(o) => o,
-        Err(e) => panic!(
-            "cannot run prusa-slicer ({e}). This test compares csgkit check with PrusaSlicer: \
-             install it with `apt-get install -y --no-install-recommends prusa-slicer` \
-             (as .ci/run does)"
-        ),
-    };
-    assert!(
-        out.status.success(),
-        "prusa-slicer --info {} failed: {}",
-        file.display(),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout)
-        .lines()
-        .filter_map(|l| l.split_once(" = "))
-        .map(|(k, v)| (k.trim().to_string(), v.trim().to_string()))
-        .collect()
-}
-
-fn num(info: &BTreeMap<String, String>, key: &str) -> f64 {
-    info.get(key)
-        .map_or(0.0, |v| v.parse().unwrap_or_else(|_| panic!("{key} = {v}")))
-}
-
-fn clean(info: &BTreeMap<String, String>) -> bool {
-    info.get("manifold").map(String::as_str) == Some("yes")
-        && REPAIRS.iter().all(|k| !info.contains_key(*k))
-}
-
 struct Case {
     name: &'static str,
     mesh: IndexedMesh,

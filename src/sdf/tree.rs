@@ -326,7 +326,10 @@ mod tests {
         };
         let (centre, half) = (DVec3::new(0.3, -0.2, 0.1), DVec3::new(0.8, 0.5, 1.2));
         for _ in 0..2000 {
-            let (a, b) = (DVec3::new(rnd(), rnd(), rnd()), DVec3::new(rnd(), rnd(), rnd()));
+            let (a, b) = (
+                DVec3::new(rnd(), rnd(), rnd()),
+                DVec3::new(rnd(), rnd(), rnd()),
+            );
             let aabb = Aabb3::new(a.min(b), a.max(b));
             let r = aligned_box_range(&aabb, centre, half, 1.0);
             let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);

@@ -2,6 +2,7 @@
 //! meshes and written with csgkit's own STL writer; and a runner for `csgkit check --json`.
 #![allow(dead_code)]
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -114,4 +115,51 @@ pub fn count(report: &serde_json::Value, key: &str) -> u64 {
     report[key]["count"]
         .as_u64()
         .unwrap_or_else(|| panic!("no count for {key} in {report}"))
+}
+
+/// The keys of `prusa-slicer --info` that report a repair.
+pub const REPAIRS: [&str; 6] = [
+    "degenerate_facets",
+    "edges_fixed",
+    "facets_removed",
+    "facets_added",
+    "facets_reversed",
+    "backwards_edges",
+];
+
+/// `prusa-slicer --info FILE` as a map of its `key = value` lines.
+pub fn prusa_info(file: &Path) -> BTreeMap<String, String> {
+    let out = Command::new("prusa-slicer")
+        .arg("--info")
+        .arg(file)
+        .output();
+    let out = match out {
+        Ok(o) => o,
+        Err(e) => panic!(
+            "cannot run prusa-slicer ({e}). This test compares csgkit check with PrusaSlicer: \
+             install it with `apt-get install -y --no-install-recommends prusa-slicer` \
+             (as .ci/run does)"
+        ),
+    };
+    assert!(
+        out.status.success(),
+        "prusa-slicer --info {} failed: {}",
+        file.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter_map(|l| l.split_once(" = "))
+        .map(|(k, v)| (k.trim().to_string(), v.trim().to_string()))
+        .collect()
+}
+
+pub fn num(info: &BTreeMap<String, String>, key: &str) -> f64 {
+    info.get(key)
+        .map_or(0.0, |v| v.parse().unwrap_or_else(|_| panic!("{key} = {v}")))
+}
+
+pub fn clean(info: &BTreeMap<String, String>) -> bool {
+    info.get("manifold").map(String::as_str) == Some("yes")
+        && REPAIRS.iter().all(|k| !info.contains_key(*k))
 }
