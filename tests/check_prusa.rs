@@ -36,9 +36,6 @@
 
 mod check_common;
 
-use std::collections::BTreeMap;
-use std::path::Path;
-use std::process::Command;
 
 use check_common::*;
 use csgkit::io::stl::write_stl;
