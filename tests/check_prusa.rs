@@ -36,7 +36,6 @@
 
 mod check_common;
 
-
 use check_common::*;
 use csgkit::io::stl::write_stl;
 use csgkit::mesh::IndexedMesh;

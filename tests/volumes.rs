@@ -141,6 +141,25 @@ fn one_cap_cut_by_a_large_box() {
 }
 
 #[test]
+fn fifty_nested_differences_of_small_cavities() {
+    // A 60-cube minus 50 disjoint cubes of side 0.5 inside it, each subtracted one level
+    // deeper (a difference nested 50 deep): 60³ − 50 · 0.5³. The cavities are 1/120 of
+    // the box, narrower than the nodes: only the search for hidden leaves finds them (29
+    // of 50 were missed before it, with an estimate that did not show it).
+    let src = "module chain(k) { if (k == 0) cube(60); else difference() {
+            chain(k - 1);
+            translate([k, (k * 7) % 50 + 1, (k * 13) % 50 + 1]) cube(0.5);
+        } }
+        chain(50);";
+    check_source(
+        "50 nested differences",
+        src,
+        60f64.powi(3) - 50.0 * 0.125,
+        1e-9,
+    );
+}
+
+#[test]
 fn hollow_ball() {
     check("hollow_ball", 1e-4);
 }

@@ -36,17 +36,18 @@ pub trait RayIntervals: Sync {
     fn faceted(&self, _leaf: LeafId) -> bool {
         false
     }
-    /// A test of whether no solid lies in a box inside `region` (`true`: proven empty), or
-    /// `None` if this solid cannot bound itself over boxes (then empty stretches between
+    /// A test of whether a box inside `region` may hold surface of a leaf other than the
+    /// `known` ones (sorted leaf indices; none known: whether it may hold solid at all), or
+    /// `None` if this solid cannot bound itself over boxes (then stretches between
     /// quadrature nodes are not searched for features the nodes missed). The test may
     /// prepare itself for the region (prune what cannot matter there).
-    fn emptiness_test<'s>(&'s self, _region: &Aabb3) -> Option<EmptinessTest<'s>> {
+    fn hidden_surface_test<'s>(&'s self, _region: &Aabb3) -> Option<HiddenSurfaceTest<'s>> {
         None
     }
 }
 
-/// See [`RayIntervals::emptiness_test`].
-pub type EmptinessTest<'s> = Box<dyn Fn(&Aabb3) -> bool + 's>;
+/// See [`RayIntervals::hidden_surface_test`].
+pub type HiddenSurfaceTest<'s> = Box<dyn Fn(&Aabb3, &[u32]) -> bool + 's>;
 
 impl<F: Fn(&Ray, &mut Intervals) + Sync> RayIntervals for F {
     fn intervals(&self, ray: &Ray, out: &mut Intervals) {
@@ -92,11 +93,11 @@ impl RayIntervals for ExactSolid<'_, '_> {
     fn faceted(&self, leaf: LeafId) -> bool {
         RayIntervals::faceted(self.tracer, leaf)
     }
-    fn emptiness_test<'s>(&'s self, region: &Aabb3) -> Option<EmptinessTest<'s>> {
+    fn hidden_surface_test<'s>(&'s self, region: &Aabb3) -> Option<HiddenSurfaceTest<'s>> {
         Some(match self.field.tape().prune(region, PruneMode::Sign) {
-            Pruned::Empty => Box::new(|_| true),
-            Pruned::Full => Box::new(|_| false),
-            Pruned::Tape(tape) => Box::new(move |b| self.bound_positive(&tape, b, SPLITS)),
+            Pruned::Empty => Box::new(|_, _| false),
+            Pruned::Full => Box::new(|_, known| known.is_empty()),
+            Pruned::Tape(tape) => Box::new(move |b, known| self.may_hide(&tape, b, known, SPLITS)),
         })
     }
 }
@@ -107,22 +108,26 @@ impl RayIntervals for ExactSolid<'_, '_> {
 const SPLITS: u32 = 3;
 
 impl ExactSolid<'_, '_> {
-    /// Whether the field is positive over `aabb`, by its bound over the box or, failing
-    /// that, over both halves of its longest side, `splits` times deep; the halves are
-    /// bounded with the tape pruned to their parent (sign-preserving), so the leaves that
-    /// cannot matter there are not evaluated again.
-    fn bound_positive(&self, tape: &Tape<'_>, aabb: &Aabb3, splits: u32) -> bool {
-        if tape.bound(aabb).is_positive() {
-            return true;
-        }
-        if splits == 0 {
+    /// Whether `aabb` may hold surface of a leaf not in `known`: what the tape pruned to
+    /// the box (sign-preserving) still reads, or failing that, the same of both halves of
+    /// its longest side, `splits` times deep (an interval bound loses the dependence
+    /// between a long box's parts, which pieces recover).
+    fn may_hide(&self, tape: &Tape<'_>, aabb: &Aabb3, known: &[u32], splits: u32) -> bool {
+        let tape = match tape.prune(aabb, PruneMode::Sign) {
+            Pruned::Empty => return false,
+            Pruned::Full => return known.is_empty(),
+            Pruned::Tape(t) => t,
+        };
+        if tape
+            .leaves()
+            .iter()
+            .all(|l| known.binary_search(&l.0).is_ok())
+        {
             return false;
         }
-        let tape = match tape.prune(aabb, PruneMode::Sign) {
-            Pruned::Empty => return true,
-            Pruned::Tape(t) => t,
-            Pruned::Full => return false,
-        };
+        if splits == 0 {
+            return true;
+        }
         let size = aabb.size();
         let k = size.max_element();
         let axis = (0..3).find(|&i| size[i] == k).unwrap_or(0);
@@ -130,8 +135,8 @@ impl ExactSolid<'_, '_> {
         let (mut left_max, mut right_min) = (aabb.max, aabb.min);
         left_max[axis] = mid;
         right_min[axis] = mid;
-        self.bound_positive(&tape, &Aabb3::new(aabb.min, left_max), splits - 1)
-            && self.bound_positive(&tape, &Aabb3::new(right_min, aabb.max), splits - 1)
+        self.may_hide(&tape, &Aabb3::new(aabb.min, left_max), known, splits - 1)
+            || self.may_hide(&tape, &Aabb3::new(right_min, aabb.max), known, splits - 1)
     }
 }
 

@@ -57,9 +57,15 @@ pub(crate) trait Piecewise: Sync {
         false
     }
     /// A point of another signature strictly inside `(x0, x1)`, a piece of signature `sig`
-    /// whose nodes all agreed, if a search beyond the nodes finds one (a feature narrower
-    /// than the nodes' spacing). By default no search is made.
-    fn hidden(&self, _sig: &Self::Sig, _x0: f64, _x1: f64) -> Option<Point<Self::Sig>> {
+    /// (between pieces `beside`) whose nodes all agreed, if a search beyond the nodes finds
+    /// one (a feature narrower than the nodes' spacing). By default no search is made.
+    fn hidden(
+        &self,
+        _sig: &Self::Sig,
+        _beside: &[Option<Self::Sig>; 2],
+        _x0: f64,
+        _x1: f64,
+    ) -> Option<Point<Self::Sig>> {
         None
     }
 }
@@ -136,6 +142,8 @@ impl<S> Break<S> {
 struct Piece<S> {
     x0: f64,
     x1: f64,
+    /// The signatures of the pieces on either side, if any.
+    beside: [Option<S>; 2],
     left: Point<S>,
     right: Point<S>,
 }
@@ -197,7 +205,14 @@ pub(crate) fn integrate_with_signature<F: Piecewise>(
     for br in &breaks {
         total.add(&ctx.bracket_error(br));
     }
-    let pieces = pieces(a, points[0].clone(), breaks, b, points[n].clone());
+    let pieces = pieces(
+        a,
+        points[0].clone(),
+        breaks,
+        b,
+        points[n].clone(),
+        [None, None],
+    );
     let parts: Vec<PieceResult<F::Sig>> = if f.parallel() {
         pieces.into_par_iter().map(|p| ctx.piece(p, 0)).collect()
     } else {
@@ -213,29 +228,36 @@ pub(crate) fn integrate_with_signature<F: Piecewise>(
 
 /// The pieces between `x0` (where `left` holds) and `x1` (where `right` holds) cut at the
 /// sorted `breaks`.
+/// `beside` are the signatures just outside `x0` and `x1`, if any.
 fn pieces<S: Clone>(
     x0: f64,
     left: Point<S>,
     breaks: Vec<Break<S>>,
     x1: f64,
     right: Point<S>,
+    beside: [Option<S>; 2],
 ) -> Vec<Piece<S>> {
     let mut out = Vec::with_capacity(breaks.len() + 1);
+    let [mut before, after] = beside;
     let (mut start, mut from) = (x0, left);
     for br in breaks {
         let at = br.at();
+        let next = Some(br.hi.sig.clone());
         out.push(Piece {
             x0: start,
             x1: at,
+            beside: [before, next],
             left: from,
             right: br.lo,
         });
+        before = Some(out.last().expect("just pushed").right.sig.clone());
         start = at;
         from = br.hi;
     }
     out.push(Piece {
         x0: start,
         x1,
+        beside: [before, after],
         left: from,
         right,
     });
@@ -352,10 +374,12 @@ impl<F: Piecewise> Ctx<'_, F> {
         let budget = 8 * self.set.samples as u32 + 64;
         let integrated = self
             .gk(&p, m, h, 0.0, std::f64::consts::PI, 0, [f64::INFINITY; 2])
-            .and_then(|o| match self.f.hidden(&p.left.sig, p.left.x, p.right.x) {
-                Some(hidden) => Err(hidden),
-                None => Ok(o),
-            });
+            .and_then(
+                |o| match self.f.hidden(&p.left.sig, &p.beside, p.left.x, p.right.x) {
+                    Some(hidden) => Err(hidden),
+                    None => Ok(o),
+                },
+            );
         match integrated {
             Ok(o) => (o, vec![(p.left.sig, 2.0 * h)]),
             Err(hidden) if splits < 32 && self.splits.fetch_add(1, Ordering::Relaxed) < budget => {
@@ -367,7 +391,7 @@ impl<F: Piecewise> Ctx<'_, F> {
                     total.add(&self.bracket_error(br));
                 }
                 let mut sigs = Vec::new();
-                for q in pieces(p.x0, p.left, breaks, p.x1, p.right) {
+                for q in pieces(p.x0, p.left, breaks, p.x1, p.right, p.beside) {
                     let (o, s) = self.piece(q, splits + 1);
                     total.add(&o);
                     sigs.extend(s);
@@ -386,6 +410,7 @@ impl<F: Piecewise> Ctx<'_, F> {
         let mut q = Piece {
             x0: p.x0,
             x1: p.x1,
+            beside: [None, None],
             left: p.left.clone(),
             right: p.left.clone(),
         };

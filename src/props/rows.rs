@@ -29,6 +29,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 pub(crate) struct RaySig {
     leaves: SmallVec<[u32; 8]>,
     ends: SmallVec<[(f64, f64); 8]>,
+    /// The leaves crossed, sorted, each once (not compared: implied by `leaves`).
+    ids: SmallVec<[u32; 8]>,
 }
 
 impl PartialEq for RaySig {
@@ -117,17 +119,19 @@ impl<S: RayIntervals> Axis<'_, S> {
     /// bound of a long thin box can be too loose to prove anything, and probing such a
     /// stretch to the floor would cost 2^levels rays). The first probe that differs from
     /// `sig` is returned. Without a bound of the field nothing is searched.
-    fn search_empty<P: PartialEq>(
+    #[allow(clippy::too_many_arguments)]
+    fn search_hidden<P: PartialEq>(
         &self,
         sig: &P,
+        known: &[u32],
         x0: f64,
         x1: f64,
         floor: f64,
         slab: &dyn Fn(f64, f64) -> Aabb3,
         probe: &dyn Fn(f64) -> Point<P>,
     ) -> Option<Point<P>> {
-        let empty = self.solid.emptiness_test(&slab(x0, x1))?;
-        let may_hold = |a: f64, b: f64| !empty(&slab(a, b));
+        let hides = self.solid.hidden_surface_test(&slab(x0, x1))?;
+        let may_hold = |a: f64, b: f64| hides(&slab(a, b), known);
         if !may_hold(x0, x1) {
             return None;
         }
@@ -177,6 +181,7 @@ impl<S: RayIntervals> Axis<'_, S> {
         for iv in &out {
             for c in [&iv.enter, &iv.exit] {
                 sig.leaves.push(c.leaf.0);
+                sig.ids.push(c.leaf.0);
                 if self.solid.faceted(c.leaf) {
                     sig.leaves.push(face_code(c.normal));
                 }
@@ -199,6 +204,8 @@ impl<S: RayIntervals> Axis<'_, S> {
                 hi = hi.max(p);
             }
         }
+        sig.ids.sort_unstable();
+        sig.ids.dedup();
         Point {
             x: u,
             v: vals,
@@ -207,6 +214,38 @@ impl<S: RayIntervals> Axis<'_, S> {
             hi,
         }
     }
+}
+
+/// The leaves a stretch of rays of signature `sig` between `beside` is not searched for,
+/// sorted: none where the rays saw nothing (any solid there was missed), else those crossed
+/// there or beside (a wall at the end of a piece belongs to the piece beside; a sliver of a
+/// leaf already crossed is not looked for).
+fn known_leaves<'s>(sig: &'s RaySig, beside: impl Iterator<Item = &'s RaySig>) -> Vec<u32> {
+    if sig.leaves.is_empty() {
+        return Vec::new();
+    }
+    let mut known: Vec<u32> = std::iter::once(sig)
+        .chain(beside)
+        .flat_map(|s| s.ids.iter().copied())
+        .collect();
+    known.sort_unstable();
+    known.dedup();
+    known
+}
+
+/// [`known_leaves`] for a stretch of rows: none where every row saw nothing.
+fn known_rows(sig: &[RaySig], beside: &[Option<Vec<RaySig>>; 2]) -> Vec<u32> {
+    if sig.iter().all(|s| s.leaves.is_empty()) {
+        return Vec::new();
+    }
+    let mut known: Vec<u32> = sig
+        .iter()
+        .chain(beside.iter().flatten().flatten())
+        .flat_map(|s| s.ids.iter().copied())
+        .collect();
+    known.sort_unstable();
+    known.dedup();
+    known
 }
 
 /// The rays of one row `v = const`, as a function of `u`.
@@ -227,14 +266,18 @@ impl<S: RayIntervals> Piecewise for Row<'_, '_, S> {
     fn exhausted(&self) -> bool {
         self.axis.exhausted()
     }
-    fn hidden(&self, sig: &RaySig, x0: f64, x1: f64) -> Option<Point<RaySig>> {
-        if !sig.leaves.is_empty() {
-            return None;
-        }
+    fn hidden(
+        &self,
+        sig: &RaySig,
+        beside: &[Option<RaySig>; 2],
+        x0: f64,
+        x1: f64,
+    ) -> Option<Point<RaySig>> {
         let v = self.v;
         let a = self.axis;
-        a.search_empty(
+        a.search_hidden(
             sig,
+            &known_leaves(sig, beside.iter().flatten()),
             x0,
             x1,
             a.search_floor[0],
@@ -267,6 +310,7 @@ impl<S: RayIntervals> Piecewise for Plane<'_, '_, S> {
                 sig.push(RaySig {
                     leaves: s.leaves,
                     ends: SmallVec::new(),
+                    ids: s.ids,
                 });
                 dropped = false;
             }
@@ -289,13 +333,17 @@ impl<S: RayIntervals> Piecewise for Plane<'_, '_, S> {
     fn exhausted(&self) -> bool {
         self.0.exhausted()
     }
-    fn hidden(&self, sig: &Vec<RaySig>, x0: f64, x1: f64) -> Option<Point<Vec<RaySig>>> {
-        if !sig.iter().all(|s| s.leaves.is_empty()) {
-            return None;
-        }
+    fn hidden(
+        &self,
+        sig: &Vec<RaySig>,
+        beside: &[Option<Vec<RaySig>>; 2],
+        x0: f64,
+        x1: f64,
+    ) -> Option<Point<Vec<RaySig>>> {
         let a = self.0;
-        a.search_empty(
+        a.search_hidden(
             sig,
+            &known_rows(sig, beside),
             x0,
             x1,
             a.search_floor[1],
