@@ -2,8 +2,8 @@
 //!
 //! Roth's ray casting of CSG (S. D. Roth, "Ray casting for modeling solids", 1982): every
 //! primitive answers a ray with its sorted intervals `[enter, exit]` along the whole line,
-//! in f64, in its local frame ([`sphere`], [`cuboid`], [`cylinder`], [`polyhedron`], and
-//! the extrusions in `extrude`); every boolean node combines its children's lists with
+//! in f64, in its local frame ([`sphere`], [`cuboid`], [`cylinder`], [`polyhedron`] (plane
+//! clipping for convex ones, [`convex`]), and the extrusions in `extrude`); every boolean node combines its children's lists with
 //! the entering/leaving state machine, regularized ([`boolean`]); [`tree`] walks a
 //! [`LoweredTree`](crate::csg::lowered::LoweredTree) with box culling at every node, a BVH
 //! ([`crate::accel`]) over large unions and differences, and no heap allocation per ray
@@ -19,6 +19,7 @@
 //! This module knows nothing of files, the language or rendering.
 
 pub mod boolean;
+pub mod convex;
 pub mod cuboid;
 pub mod cylinder;
 pub mod extrude;

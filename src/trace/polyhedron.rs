@@ -29,6 +29,9 @@
 //! (the nonzero rule for a positively oriented surface). Triangles come from a BVH when
 //! there are more than 16.
 //!
+//! **Convex polyhedra** (detected when built, [`super::convex`]) skip the triangles: their
+//! interval is the plane clipping of their face planes, and membership is the planes' test.
+//!
 //! **Membership**: `contains(p)` sweeps the crossings of the line through `p` in a fixed
 //! oblique direction: the same code as the intervals, so the two agree.
 //!
@@ -43,6 +46,7 @@ use std::collections::HashMap;
 use glam::DVec3;
 use thiserror::Error;
 
+use super::convex::{ConvexPlanes, newell_normal};
 use super::interval::{Crossing, Interval, Intervals, Ray};
 use crate::accel::{Bvh, SlabRay};
 use crate::csg::bounds::Aabb3;
@@ -377,22 +381,30 @@ pub struct Polyhedron {
     normals: Vec<DVec3>,
     bvh: Option<Bvh>,
     bbox: Aabb3,
+    /// The face planes when the polyhedron is convex ([`super::convex`]): its intervals
+    /// and membership then come from them instead of the triangles.
+    convex: Option<ConvexPlanes>,
 }
 
 impl Polyhedron {
-    /// Triangulates validated faces (counter-clockwise seen from outside).
+    /// Triangulates validated faces (counter-clockwise seen from outside), and detects a
+    /// convex polyhedron ([`super::convex`]).
     pub fn new(points: &[DVec3], report: &PolyhedronReport) -> Polyhedron {
+        let mut ph = Polyhedron::triangulated(points, report);
+        let scale = ph.bbox.magnitude().max(ph.bbox.size().max_element());
+        ph.convex = ConvexPlanes::detect(points, &report.faces, scale);
+        ph
+    }
+
+    /// As [`new`](Self::new) without the convex fast path: every ray meets the triangles.
+    pub(crate) fn triangulated(points: &[DVec3], report: &PolyhedronReport) -> Polyhedron {
         let bbox = Aabb3::from_points(points.iter().copied());
         let scale = bbox.magnitude().max(bbox.size().max_element());
         let mut tris = Vec::with_capacity(report.triangles);
         let mut normals = Vec::with_capacity(report.triangles);
         for f in &report.faces {
             let p = |i: usize| points[f[i] as usize];
-            let mut newell = DVec3::ZERO;
-            for i in 0..f.len() {
-                newell += (p(i) - p(0)).cross(p((i + 1) % f.len()) - p(0));
-            }
-            let n = newell.normalize_or_zero();
+            let n = newell_normal(points, f).normalize_or_zero();
             let extent = f
                 .iter()
                 .map(|&i| (points[i as usize] - p(0)).length())
@@ -423,7 +435,13 @@ impl Polyhedron {
             normals,
             bvh,
             bbox,
+            convex: None,
         }
+    }
+
+    /// The face planes, when the polyhedron is convex.
+    pub fn convex_planes(&self) -> Option<&ConvexPlanes> {
+        self.convex.as_ref()
     }
 
     /// The local box of the points.
@@ -443,6 +461,20 @@ impl Polyhedron {
 
     /// As [`ray_intervals`](Self::ray_intervals), with the caller's crossing buffer.
     pub(crate) fn ray_intervals_with(
+        &self,
+        ray: &Ray,
+        leaf: LeafId,
+        out: &mut Intervals,
+        ev: &mut Vec<PolyEvent>,
+    ) {
+        match &self.convex {
+            Some(c) => c.ray_interval(ray, leaf, out),
+            None => self.triangle_intervals(ray, leaf, out, ev),
+        }
+    }
+
+    /// The general path (module docs): every triangle's crossing, swept with a winding count.
+    pub(crate) fn triangle_intervals(
         &self,
         ray: &Ray,
         leaf: LeafId,
@@ -536,6 +568,9 @@ impl Polyhedron {
     pub fn contains(&self, p: DVec3) -> bool {
         if !self.bbox.contains(p) {
             return false;
+        }
+        if let Some(c) = &self.convex {
+            return c.contains(p);
         }
         let mut out = Intervals::new();
         self.ray_intervals(&Ray::new(p, PROBE_DIR), LeafId(0), &mut out);
