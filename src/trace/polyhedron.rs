@@ -501,34 +501,14 @@ impl Polyhedron {
         }
         let (sx, sy, sz) = (d[kx] / d[kz], d[ky] / d[kz], 1.0 / d[kz]);
         let pts = &self.points;
-        let shear = |i: u32| -> (f64, f64, f64) {
+        let shear = |i: u32| -> Sheared {
             let a = pts[i as usize] - o;
             (a[kx] - sx * a[kz], a[ky] - sy * a[kz], sz * a[kz])
         };
-        let mut test = |ti: u32| {
-            let [ia, ib, ic] = self.tris[ti as usize];
-            let (ax, ay, az) = shear(ia);
-            let (bx, by, bz) = shear(ib);
-            let (cx, cy, cz) = shear(ic);
-            let u = perturbed(cx * by - cy * bx, cy - by, bx - cx);
-            let v = perturbed(ax * cy - ay * cx, ay - cy, cx - ax);
-            let w = perturbed(bx * ay - by * ax, by - ay, ax - bx);
-            if !((u > 0.0 && v > 0.0 && w > 0.0) || (u < 0.0 && v < 0.0 && w < 0.0)) {
-                return;
+        let mut test = |ti: u32, a: Sheared, b: Sheared, c: Sheared| {
+            if let Some((t, delta)) = crossing(a, b, c) {
+                ev.push(PolyEvent { t, delta, tri: ti });
             }
-            // Magnitudes: the perturbed signs only decide; the weights are the real ones.
-            let (u, v, w) = (cx * by - cy * bx, ax * cy - ay * cx, bx * ay - by * ax);
-            let det = u + v + w;
-            if det == 0.0 {
-                return;
-            }
-            let t = (u * az + v * bz + w * cz) / det;
-            ev.push(PolyEvent {
-                t,
-                // det > 0: the triangle faces the ray (its normal is against `d`).
-                delta: if det > 0.0 { 1 } else { -1 },
-                tri: ti,
-            });
         };
         match &self.bvh {
             Some(bvh) => bvh.traverse(
@@ -536,11 +516,28 @@ impl Polyhedron {
                 f64::NEG_INFINITY,
                 f64::INFINITY,
                 |i, _| {
-                    test(i);
+                    let [ia, ib, ic] = self.tris[i as usize];
+                    test(i, shear(ia), shear(ib), shear(ic));
                     true
                 },
             ),
-            None => (0..self.tris.len() as u32).for_each(&mut test),
+            // Few points: each is sheared once, not once per triangle using it (the same
+            // values either way, so shared edges still get opposite edge functions).
+            None if pts.len() <= SHEAR_ONCE_MAX => {
+                let mut sheared = [(0.0, 0.0, 0.0); SHEAR_ONCE_MAX];
+                for (k, s) in sheared.iter_mut().zip(0..pts.len() as u32) {
+                    *k = shear(s);
+                }
+                for (ti, &[ia, ib, ic]) in self.tris.iter().enumerate() {
+                    let at = |i: u32| sheared[i as usize];
+                    test(ti as u32, at(ia), at(ib), at(ic));
+                }
+            }
+            None => {
+                for (ti, &[ia, ib, ic]) in self.tris.iter().enumerate() {
+                    test(ti as u32, shear(ia), shear(ib), shear(ic));
+                }
+            }
         }
         ev.sort_unstable_by(|a, b| a.t.total_cmp(&b.t).then(a.delta.cmp(&b.delta)));
         let normal = |e: &PolyEvent| {
@@ -576,6 +573,34 @@ impl Polyhedron {
         self.ray_intervals(&Ray::new(p, PROBE_DIR), LeafId(0), &mut out);
         out.iter().any(|iv| iv.enter.t <= 0.0 && 0.0 <= iv.exit.t)
     }
+}
+
+/// A vertex in the sheared frame of a ray (the ray is the `z` axis).
+type Sheared = (f64, f64, f64);
+
+/// Polyhedra with at most this many points shear each once per ray.
+const SHEAR_ONCE_MAX: usize = 16;
+
+/// The watertight crossing of the `z` axis with the sheared triangle `(a, b, c)`: its `t`
+/// and `+1` when the triangle faces the ray, else `−1`; `None` when the axis misses it.
+#[inline]
+fn crossing(a: Sheared, b: Sheared, c: Sheared) -> Option<(f64, i8)> {
+    let ((ax, ay, az), (bx, by, bz), (cx, cy, cz)) = (a, b, c);
+    let u = perturbed(cx * by - cy * bx, cy - by, bx - cx);
+    let v = perturbed(ax * cy - ay * cx, ay - cy, cx - ax);
+    let w = perturbed(bx * ay - by * ax, by - ay, ax - bx);
+    if !((u > 0.0 && v > 0.0 && w > 0.0) || (u < 0.0 && v < 0.0 && w < 0.0)) {
+        return None;
+    }
+    // Magnitudes: the perturbed signs only decide; the weights are the real ones.
+    let (u, v, w) = (cx * by - cy * bx, ax * cy - ay * cx, bx * ay - by * ax);
+    let det = u + v + w;
+    if det == 0.0 {
+        return None;
+    }
+    let t = (u * az + v * bz + w * cz) / det;
+    // det > 0: the triangle faces the ray (its normal is against `d`).
+    Some((t, if det > 0.0 { 1 } else { -1 }))
 }
 
 /// The sign of an edge function at the perturbed point `(ε, ε²)`: the value itself, or
