@@ -2,7 +2,10 @@
 //! surface or an area light), shadow tests, and the media a ray travels through.
 //!
 //! Every top-level object (child of the root union) is traced by a tracer of its own,
-//! over a BVH of the objects' boxes, nearest first. Two reasons: a ray leaving a surface
+//! nearest box first: up to [`FLAT_OBJECTS`] objects by testing every box and sorting the
+//! entries (cheaper than a hierarchy for a room of a few walls), over a BVH of the objects'
+//! boxes beyond. A ray leaving a convex object ([`Tracer::is_convex`]) outward cannot meet
+//! it again, so that object is not asked (nor, for a shadow ray, tested). Two reasons: a ray leaving a surface
 //! starts inside the root union's box, where the kernel must evaluate the union in full,
 //! while here it pays only for the objects its path actually meets; and a ray inside glass
 //! must see surfaces the whole solid's regularised union hides (a glass object touching
@@ -36,6 +39,10 @@ const MAX_MEDIA: usize = 8;
 const MAX_GATHER: usize = 8;
 /// The leaf id given to a tracer for a ray leaving a surface that is not its own.
 const FOREIGN_LEAF: LeafId = LeafId(u32::MAX - 1);
+/// Scenes with at most this many objects test every object box rather than use the BVH.
+const FLAT_OBJECTS: usize = 16;
+/// No object (of [`TraceRay::skip`]).
+const NO_OBJECT: u32 = u32::MAX;
 
 /// The top-level objects as trees of their own (module docs), built before the
 /// [`World`] that borrows them. Leaves are renumbered per object; `home` maps back.
@@ -160,6 +167,9 @@ pub struct TraceRay {
     /// Unit direction, so `t` is a distance.
     pub ray: Ray,
     pub leaving: Option<Leaving>,
+    /// An object the ray cannot meet ([`NO_OBJECT`] if none): it leaves that convex object
+    /// outward.
+    skip: u32,
 }
 
 /// What a ray meets first.
@@ -199,6 +209,10 @@ pub struct World<'a> {
     objects: Vec<Tracer<'a>>,
     /// Over the objects' boxes.
     object_bvh: Option<Bvh>,
+    /// The objects' boxes, padded as in the BVH.
+    object_boxes: Vec<Aabb3>,
+    /// Per object: one convex primitive ([`Tracer::is_convex`]).
+    object_convex: Vec<bool>,
     trees: &'a ObjectTrees,
     pub materials: Vec<Material>,
     pub emitters: Vec<Emitter>,
@@ -262,10 +276,13 @@ impl<'a> World<'a> {
             })
             .collect();
         let object_bvh = (!boxes.is_empty()).then(|| Bvh::build(&boxes, 2));
+        let object_convex = object_tracers.iter().map(Tracer::is_convex).collect();
         Ok(World {
             tracer,
             objects: object_tracers,
             object_bvh,
+            object_boxes: boxes,
+            object_convex,
             trees: objects,
             materials: scene.materials.clone(),
             emitters,
@@ -283,12 +300,31 @@ impl<'a> World<'a> {
         TraceRay {
             ray: leaving.ray,
             leaving: Some(leaving),
+            skip: self.left_behind(hit, dir),
         }
     }
 
     /// A ray from a point not on a surface (the camera).
     pub fn camera_ray(&self, ray: Ray) -> TraceRay {
-        TraceRay { ray, leaving: None }
+        TraceRay {
+            ray,
+            leaving: None,
+            skip: NO_OBJECT,
+        }
+    }
+
+    /// The object a ray from `hit` toward `dir` cannot meet again: `hit`'s own when that
+    /// is convex and `dir` points out of it.
+    fn left_behind(&self, hit: &Hit, dir: DVec3) -> u32 {
+        match self.trees.home.get(hit.leaf.0 as usize) {
+            Some(&(o, _))
+                if self.object_convex.get(o as usize) == Some(&true)
+                    && hit.normal.dot(dir) > 0.0 =>
+            {
+                o
+            }
+            _ => NO_OBJECT,
+        }
     }
 
     /// The first surface along the ray, inside `medium`. Area lights are not surfaces:
@@ -363,7 +399,10 @@ impl<'a> World<'a> {
         let mut n = 0;
         let mut best: Option<(Hit, u32)> = None;
         let mut window = 0.0;
-        bvh.traverse(&slab, 0.0, f64::INFINITY, |o, t1| {
+        let mut visit = |o: u32, t1: &mut f64| {
+            if o == r.skip {
+                return;
+            }
             if let Some(h) = self.object_hit(o, r, *t1) {
                 if best.is_none_or(|b| h.t < b.0.t) {
                     best = Some((h, o));
@@ -380,8 +419,34 @@ impl<'a> World<'a> {
                     n += 1;
                 }
             }
-            true
-        });
+        };
+        if self.object_boxes.len() <= FLAT_OBJECTS {
+            // Every box, by entry (ties by object number), while it starts before the hit.
+            let mut order = [(0.0, 0u32); FLAT_OBJECTS];
+            let mut k = 0;
+            for (o, b) in self.object_boxes.iter().enumerate() {
+                if o as u32 != r.skip
+                    && let Some((e, _)) = slab.clip(b.min, b.max, 0.0, f64::INFINITY)
+                {
+                    order[k] = (e, o as u32);
+                    k += 1;
+                }
+            }
+            let order = &mut order[..k];
+            order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            let mut t1 = f64::INFINITY;
+            for &(e, o) in order.iter() {
+                if e > t1 {
+                    break;
+                }
+                visit(o, &mut t1);
+            }
+        } else {
+            bvh.traverse(&slab, 0.0, f64::INFINITY, |o, t1| {
+                visit(o, t1);
+                true
+            });
+        }
         let (hit, object) = best?;
         let mut others = [None; 3];
         let mut k = 0;
@@ -479,16 +544,25 @@ impl<'a> World<'a> {
             return self.tracer.occluded_leaving(&l, far);
         };
         let slab = SlabRay::new(l.ray.origin, l.ray.dir);
-        let mut blocked = false;
-        bvh.traverse(&slab, 0.0, far, |o, _| {
-            let (home, local) = self.trees.home[hit.leaf.0 as usize];
+        let skip = self.left_behind(hit, dir);
+        let (home, local) = self.trees.home[hit.leaf.0 as usize];
+        let blocks = |o: u32| {
             let mut lo = l;
             lo.leaf = if home == o {
                 LeafId(local)
             } else {
                 FOREIGN_LEAF
             };
-            blocked = self.objects[o as usize].occluded_leaving(&lo, far);
+            self.objects[o as usize].occluded_leaving(&lo, far)
+        };
+        if self.object_boxes.len() <= FLAT_OBJECTS {
+            return self.object_boxes.iter().enumerate().any(|(o, b)| {
+                o as u32 != skip && slab.clip(b.min, b.max, 0.0, far).is_some() && blocks(o as u32)
+            });
+        }
+        let mut blocked = false;
+        bvh.traverse(&slab, 0.0, far, |o, _| {
+            blocked = o != skip && blocks(o);
             !blocked
         });
         blocked

@@ -331,6 +331,23 @@ impl<'t> Tracer<'t> {
         self.tree
     }
 
+    /// True when the tree is one convex primitive (a sphere, a box, a cylinder or cone, a
+    /// convex polyhedron, under any affine map): a ray leaving its surface outward cannot
+    /// meet it again.
+    pub fn is_convex(&self) -> bool {
+        let Some(n) = self.nodes.get(self.root as usize) else {
+            return false;
+        };
+        let Kind::Leaf(l) = n.kind else {
+            return false;
+        };
+        match &self.leaves[l as usize].shape {
+            Shape::Sphere(_) | Shape::Cuboid(_) | Shape::Cylinder(_) => true,
+            Shape::Polyhedron(p) => p.convex_planes().is_some(),
+            Shape::Linear { .. } | Shape::Rotate { .. } => false,
+        }
+    }
+
     /// Polyhedra repaired while building.
     pub fn warnings(&self) -> &[TraceWarning] {
         &self.warnings
