@@ -64,9 +64,11 @@ impl SlabRay {
             if far < t1 {
                 t1 = far;
             }
-            if t0 > t1 {
-                return None;
-            }
+        }
+        // Checked once: t0 only grows and t1 only shrinks, and one test instead of three
+        // branches is faster on boxes that are as often missed as met.
+        if t0 > t1 {
+            return None;
         }
         Some((t0, t1))
     }

@@ -46,6 +46,7 @@ use std::collections::HashMap;
 use glam::DVec3;
 use thiserror::Error;
 
+use super::boolean::IntervalSink;
 use super::convex::{ConvexPlanes, newell_normal};
 use super::interval::{Crossing, Interval, Intervals, Ray};
 use crate::accel::{Bvh, SlabRay};
@@ -464,7 +465,7 @@ impl Polyhedron {
         &self,
         ray: &Ray,
         leaf: LeafId,
-        out: &mut Intervals,
+        out: &mut impl IntervalSink,
         ev: &mut Vec<PolyEvent>,
     ) {
         match &self.convex {
@@ -478,7 +479,7 @@ impl Polyhedron {
         &self,
         ray: &Ray,
         leaf: LeafId,
-        out: &mut Intervals,
+        out: &mut impl IntervalSink,
         ev: &mut Vec<PolyEvent>,
     ) {
         ev.clear();
@@ -556,7 +557,7 @@ impl Polyhedron {
             if before <= 0 && w > 0 {
                 enter = Crossing::new(e.t, normal(e), leaf);
             } else if before > 0 && w <= 0 {
-                out.push(Interval::new(enter, Crossing::new(e.t, normal(e), leaf)));
+                out.push_interval(Interval::new(enter, Crossing::new(e.t, normal(e), leaf)));
             }
         }
     }

@@ -118,17 +118,16 @@ impl<'t> Tracer<'t> {
         );
         let id = LeafId(l);
         let start = s.buf.len();
-        // Quadrics and boxes write straight into the stack; the others into `s.leaf`.
+        // Quadrics, boxes and polyhedra write straight into the stack; the others into
+        // `s.leaf`.
         match &leaf.shape {
             Shape::Sphere(x) => x.ray_intervals_into(&local, id, &mut s.buf),
             Shape::Cuboid(x) => x.ray_intervals_into(&local, id, &mut s.buf),
             Shape::Cylinder(x) => x.ray_intervals_into(&local, id, &mut s.buf),
+            Shape::Polyhedron(x) => x.ray_intervals_with(&local, id, &mut s.buf, &mut s.poly),
             _ => {
                 s.leaf.clear();
                 match &leaf.shape {
-                    Shape::Polyhedron(x) => {
-                        x.ray_intervals_with(&local, id, &mut s.leaf, &mut s.poly)
-                    }
                     Shape::Linear {
                         height,
                         twist,
