@@ -393,25 +393,28 @@ impl<'a> World<'a> {
     /// The nearest crossing over the objects (nearest boxes first), with the crossings of
     /// other objects at the same place.
     fn closest_of_objects(&self, r: &TraceRay) -> Option<ObjectHit> {
-        let bvh = self.object_bvh.as_ref()?;
-        let slab = SlabRay::new(r.ray.origin, r.ray.dir);
+        if !self.has_glass {
+            // Touching objects matter only at glass interfaces: the nearest hit is all.
+            let mut best: Option<(Hit, u32)> = None;
+            self.visit_objects(r, |o, t1| {
+                if let Some(h) = self.object_hit(o, r, *t1)
+                    && best.is_none_or(|b| h.t < b.0.t)
+                {
+                    best = Some((h, o));
+                    *t1 = h.t;
+                }
+            });
+            return best.map(|(h, o)| (h, o, [None; 3]));
+        }
         let mut hits: [Option<(Hit, u32)>; MAX_GATHER] = [None; MAX_GATHER];
         let mut n = 0;
         let mut best: Option<(Hit, u32)> = None;
         let mut window = 0.0;
-        let mut visit = |o: u32, t1: &mut f64| {
-            if o == r.skip {
-                return;
-            }
+        self.visit_objects(r, |o, t1| {
             if let Some(h) = self.object_hit(o, r, *t1) {
                 if best.is_none_or(|b| h.t < b.0.t) {
                     best = Some((h, o));
-                    // Touching objects matter only at glass interfaces.
-                    window = if self.has_glass {
-                        self.same_place(r, &h)
-                    } else {
-                        0.0
-                    };
+                    window = self.same_place(r, &h);
                     *t1 = h.t + window;
                 }
                 if n < hits.len() {
@@ -419,7 +422,27 @@ impl<'a> World<'a> {
                     n += 1;
                 }
             }
+        });
+        let (hit, object) = best?;
+        let mut others = [None; 3];
+        let mut k = 0;
+        for (h, o) in hits[..n].iter().flatten() {
+            if *o != object && h.t - hit.t <= window && k < others.len() {
+                others[k] = Some((*h, *o));
+                k += 1;
+            }
+        }
+        Some((hit, object, others))
+    }
+
+    /// Calls `visit(object, t1)` for the objects whose box the ray meets before `t1`,
+    /// nearest box first, but not `r.skip`; `visit` may shrink `t1`.
+    #[inline]
+    fn visit_objects(&self, r: &TraceRay, mut visit: impl FnMut(u32, &mut f64)) {
+        let Some(bvh) = &self.object_bvh else {
+            return;
         };
+        let slab = SlabRay::new(r.ray.origin, r.ray.dir);
         if self.object_boxes.len() <= FLAT_OBJECTS {
             // Every box, by entry (ties by object number), while it starts before the hit.
             let mut order = [(0.0, 0u32); FLAT_OBJECTS];
@@ -443,20 +466,12 @@ impl<'a> World<'a> {
             }
         } else {
             bvh.traverse(&slab, 0.0, f64::INFINITY, |o, t1| {
-                visit(o, t1);
+                if o != r.skip {
+                    visit(o, t1);
+                }
                 true
             });
         }
-        let (hit, object) = best?;
-        let mut others = [None; 3];
-        let mut k = 0;
-        for (h, o) in hits[..n].iter().flatten() {
-            if *o != object && h.t - hit.t <= window && k < others.len() {
-                others[k] = Some((*h, *o));
-                k += 1;
-            }
-        }
-        Some((hit, object, others))
     }
 
     /// Crossings this close beyond a hit are the same interface: the kernel's window for

@@ -512,11 +512,13 @@ impl<'t> Tracer<'t> {
     pub fn leaving(&self, hit: &Hit, dir: DVec3) -> Leaving {
         let ray = Ray::new(hit.point, dir);
         let tol = merge_tolerance(&ray, self.scale);
-        let cos = hit
-            .normal
-            .normalize_or_zero()
-            .dot(dir.normalize_or_zero())
-            .abs();
+        // |cos| of the angle to the surface, with one square root (a zero vector gives 0).
+        let norms = hit.normal.length_squared() * dir.length_squared();
+        let cos = if norms > 0.0 {
+            hit.normal.dot(dir).abs() / norms.sqrt()
+        } else {
+            0.0
+        };
         let amp = 1.0 / cos.max(1e-6);
         Leaving {
             ray,
