@@ -5,8 +5,12 @@
 # markdown table beside Mitsuba's figures.
 #   bench/cornell_csgkit.sh                  # 512x512 at 4 16 64 spp, seed 1
 #   RES=128 SPP="16 64" bench/cornell_csgkit.sh
+#   MITSUBA_LIVE=1 bench/cornell_csgkit.sh   # Mitsuba rendered first in the same run, same sizes
 # Wall and CPU seconds are of the whole command; csgkit's own --json "seconds" is shown too.
-# Environment: RES (128 or 512), SPP, SEED, MODEL, CSGKIT (default target/release/csgkit), OUT (images).
+# Environment: RES (128 or 512), SPP, SEED, MODEL, CSGKIT (default target/release/csgkit), OUT
+# (images), MITSUBA_LIVE=1 (measure Mitsuba now, seed MITSUBA_SEED, default 1001, instead of
+# the fixture's figures; its CPU seconds are of `mi.render` alone, scene loaded), MITSUBA_JSON
+# (an earlier live run's OUT/mitsuba_live.json, to put another csgkit build beside it).
 # Needs .venv-render (scripts/render-peers-env) and a release build with `csgkit render`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,13 +30,22 @@ FIXTURE=fixtures/cornell/mitsuba_rmse.json
     exit 1
 }
 mkdir -p "$OUT"
+PEER=${MITSUBA_JSON:-$FIXTURE}
+if [ "${MITSUBA_LIVE:-0}" = 1 ]; then
+    # shellcheck disable=SC2086 # SPP is a list of numbers
+    "$PY" bench/cornell_mitsuba.py --res "$RES" --spp $SPP --seeds "${MITSUBA_SEED:-1001}" \
+        --json "$OUT/mitsuba_live.json" >"$OUT/mitsuba_live.md"
+    PEER="$OUT/mitsuba_live.json"
+fi
 
-echo "Cornell box ${RES}x${RES}, csgkit path vs Mitsuba 3 scalar_rgb (fixture); $(nproc) CPUs" \
+SOURCE=fixture
+[ "$PEER" = "$FIXTURE" ] || SOURCE="measured now, seed ${MITSUBA_SEED:-1001}"
+echo "Cornell box ${RES}x${RES}, csgkit path vs Mitsuba 3 scalar_rgb ($SOURCE); $(nproc) CPUs" \
     "($(lscpu | sed -n 's/^Model name: *//p')), $(uptime | sed 's/.*load average/load average/')"
 echo
 echo "| spp | csgkit wall s | its --json seconds | CPU s | M samples / wall s | M samples / CPU s | rmse_clamped | rmse_masked | bias |" \
-    "Mitsuba M samples / CPU s | Mitsuba rmse_clamped (mean [min, max]) | Mitsuba rmse_masked max |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
+    "Mitsuba CPU s | Mitsuba M samples / CPU s | Mitsuba rmse_clamped (mean [min, max]) | Mitsuba rmse_masked max | csgkit / Mitsuba samples per CPU s |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for spp in $SPP; do
     image="$OUT/csgkit_${RES}_${spp}.exr"
     TIMEFORMAT='%R %U %S'
@@ -43,7 +56,7 @@ for spp in $SPP; do
         exit 1
     }
     "$PY" bench/cornell_mitsuba.py --compare "$image" >"$OUT/metrics_${spp}.json"
-    "$PY" - "$FIXTURE" "$OUT/metrics_${spp}.json" "$RES" "$spp" "$timing" "$OUT/csgkit_${spp}.json" <<'PY'
+    "$PY" - "$PEER" "$OUT/metrics_${spp}.json" "$RES" "$spp" "$timing" "$OUT/csgkit_${spp}.json" <<'PY'
 import json, sys
 fixture, metrics, res, spp, timing, report = sys.argv[1:]
 try:  # csgkit's own render time (--json "seconds"), without process start and parsing
@@ -56,13 +69,24 @@ wall, user, system = map(float, timing.split())
 wall = max(wall, 1e-3)
 cpu = max(user + system, 1e-3)
 samples = int(res) ** 2 * int(spp)
-peer = json.load(open(fixture))["mitsuba_runs"].get(f"{res}x{res}@{spp}spp")
+doc = json.load(open(fixture))
+if "runs" in doc:  # a live run of bench/cornell_mitsuba.py --json: same statistics
+    runs = [r for r in doc["runs"] if r["res"] == int(res) and r["spp"] == int(spp)]
+    stat = lambda k: {"mean": sum(r[k] for r in runs) / len(runs),
+                      "min": min(r[k] for r in runs), "max": max(r[k] for r in runs)}
+    peer = {k: stat(k) for k in ("cpu_seconds", "samples_per_cpu_second", "rmse_clamped",
+                                 "rmse_masked")} if runs else None
+else:
+    peer = doc["mitsuba_runs"].get(f"{res}x{res}@{spp}spp")
 if peer:
     r = peer["rmse_clamped"]
-    peer_cells = (f"{peer['samples_per_cpu_second']['mean'] / 1e6:.3f} | {r['mean']:.5f} "
-                  f"[{r['min']:.5f}, {r['max']:.5f}] | {peer['rmse_masked']['max']:.5f}")
+    peer_cpu = peer.get("cpu_seconds", {}).get("mean")
+    ratio = samples / cpu / peer["samples_per_cpu_second"]["mean"]
+    peer_cells = (f"{peer_cpu:.2f} | " if peer_cpu else "n/a | ") + (
+        f"{peer['samples_per_cpu_second']['mean'] / 1e6:.3f} | {r['mean']:.5f} "
+        f"[{r['min']:.5f}, {r['max']:.5f}] | {peer['rmse_masked']['max']:.5f} | {ratio:.2f}×")
 else:
-    peer_cells = "not measured | | "
+    peer_cells = "not measured | | | | "
 print(f"| {spp} | {wall:.2f} | {own_cell} | {cpu:.2f} | {samples / wall / 1e6:.3f} | {samples / cpu / 1e6:.3f} | "
       f"{m['rmse_clamped']:.5f} | {m['rmse_masked']:.5f} | {m['bias']:.4f} | {peer_cells} |")
 PY
