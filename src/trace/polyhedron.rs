@@ -29,6 +29,9 @@
 //! (the nonzero rule for a positively oriented surface). Triangles come from a BVH when
 //! there are more than 16.
 //!
+//! **Convex polyhedra** (detected when built, [`super::convex`]) skip the triangles: their
+//! interval is the plane clipping of their face planes, and membership is the planes' test.
+//!
 //! **Membership**: `contains(p)` sweeps the crossings of the line through `p` in a fixed
 //! oblique direction: the same code as the intervals, so the two agree.
 //!
@@ -43,6 +46,8 @@ use std::collections::HashMap;
 use glam::DVec3;
 use thiserror::Error;
 
+use super::boolean::IntervalSink;
+use super::convex::{ConvexPlanes, newell_normal};
 use super::interval::{Crossing, Interval, Intervals, Ray};
 use crate::accel::{Bvh, SlabRay};
 use crate::csg::bounds::Aabb3;
@@ -377,22 +382,30 @@ pub struct Polyhedron {
     normals: Vec<DVec3>,
     bvh: Option<Bvh>,
     bbox: Aabb3,
+    /// The face planes when the polyhedron is convex ([`super::convex`]): its intervals
+    /// and membership then come from them instead of the triangles.
+    convex: Option<ConvexPlanes>,
 }
 
 impl Polyhedron {
-    /// Triangulates validated faces (counter-clockwise seen from outside).
+    /// Triangulates validated faces (counter-clockwise seen from outside), and detects a
+    /// convex polyhedron ([`super::convex`]).
     pub fn new(points: &[DVec3], report: &PolyhedronReport) -> Polyhedron {
+        let mut ph = Polyhedron::triangulated(points, report);
+        let scale = ph.bbox.magnitude().max(ph.bbox.size().max_element());
+        ph.convex = ConvexPlanes::detect(points, &report.faces, scale);
+        ph
+    }
+
+    /// As [`new`](Self::new) without the convex fast path: every ray meets the triangles.
+    pub(crate) fn triangulated(points: &[DVec3], report: &PolyhedronReport) -> Polyhedron {
         let bbox = Aabb3::from_points(points.iter().copied());
         let scale = bbox.magnitude().max(bbox.size().max_element());
         let mut tris = Vec::with_capacity(report.triangles);
         let mut normals = Vec::with_capacity(report.triangles);
         for f in &report.faces {
             let p = |i: usize| points[f[i] as usize];
-            let mut newell = DVec3::ZERO;
-            for i in 0..f.len() {
-                newell += (p(i) - p(0)).cross(p((i + 1) % f.len()) - p(0));
-            }
-            let n = newell.normalize_or_zero();
+            let n = newell_normal(points, f).normalize_or_zero();
             let extent = f
                 .iter()
                 .map(|&i| (points[i as usize] - p(0)).length())
@@ -423,7 +436,13 @@ impl Polyhedron {
             normals,
             bvh,
             bbox,
+            convex: None,
         }
+    }
+
+    /// The face planes, when the polyhedron is convex.
+    pub fn convex_planes(&self) -> Option<&ConvexPlanes> {
+        self.convex.as_ref()
     }
 
     /// The local box of the points.
@@ -446,7 +465,21 @@ impl Polyhedron {
         &self,
         ray: &Ray,
         leaf: LeafId,
-        out: &mut Intervals,
+        out: &mut impl IntervalSink,
+        ev: &mut Vec<PolyEvent>,
+    ) {
+        match &self.convex {
+            Some(c) => c.ray_interval(ray, leaf, out),
+            None => self.triangle_intervals(ray, leaf, out, ev),
+        }
+    }
+
+    /// The general path (module docs): every triangle's crossing, swept with a winding count.
+    pub(crate) fn triangle_intervals(
+        &self,
+        ray: &Ray,
+        leaf: LeafId,
+        out: &mut impl IntervalSink,
         ev: &mut Vec<PolyEvent>,
     ) {
         ev.clear();
@@ -469,34 +502,14 @@ impl Polyhedron {
         }
         let (sx, sy, sz) = (d[kx] / d[kz], d[ky] / d[kz], 1.0 / d[kz]);
         let pts = &self.points;
-        let shear = |i: u32| -> (f64, f64, f64) {
+        let shear = |i: u32| -> Sheared {
             let a = pts[i as usize] - o;
             (a[kx] - sx * a[kz], a[ky] - sy * a[kz], sz * a[kz])
         };
-        let mut test = |ti: u32| {
-            let [ia, ib, ic] = self.tris[ti as usize];
-            let (ax, ay, az) = shear(ia);
-            let (bx, by, bz) = shear(ib);
-            let (cx, cy, cz) = shear(ic);
-            let u = perturbed(cx * by - cy * bx, cy - by, bx - cx);
-            let v = perturbed(ax * cy - ay * cx, ay - cy, cx - ax);
-            let w = perturbed(bx * ay - by * ax, by - ay, ax - bx);
-            if !((u > 0.0 && v > 0.0 && w > 0.0) || (u < 0.0 && v < 0.0 && w < 0.0)) {
-                return;
+        let mut test = |ti: u32, a: Sheared, b: Sheared, c: Sheared| {
+            if let Some((t, delta)) = crossing(a, b, c) {
+                ev.push(PolyEvent { t, delta, tri: ti });
             }
-            // Magnitudes: the perturbed signs only decide; the weights are the real ones.
-            let (u, v, w) = (cx * by - cy * bx, ax * cy - ay * cx, bx * ay - by * ax);
-            let det = u + v + w;
-            if det == 0.0 {
-                return;
-            }
-            let t = (u * az + v * bz + w * cz) / det;
-            ev.push(PolyEvent {
-                t,
-                // det > 0: the triangle faces the ray (its normal is against `d`).
-                delta: if det > 0.0 { 1 } else { -1 },
-                tri: ti,
-            });
         };
         match &self.bvh {
             Some(bvh) => bvh.traverse(
@@ -504,11 +517,28 @@ impl Polyhedron {
                 f64::NEG_INFINITY,
                 f64::INFINITY,
                 |i, _| {
-                    test(i);
+                    let [ia, ib, ic] = self.tris[i as usize];
+                    test(i, shear(ia), shear(ib), shear(ic));
                     true
                 },
             ),
-            None => (0..self.tris.len() as u32).for_each(&mut test),
+            // Few points: each is sheared once, not once per triangle using it (the same
+            // values either way, so shared edges still get opposite edge functions).
+            None if pts.len() <= SHEAR_ONCE_MAX => {
+                let mut sheared = [(0.0, 0.0, 0.0); SHEAR_ONCE_MAX];
+                for (k, s) in sheared.iter_mut().zip(0..pts.len() as u32) {
+                    *k = shear(s);
+                }
+                for (ti, &[ia, ib, ic]) in self.tris.iter().enumerate() {
+                    let at = |i: u32| sheared[i as usize];
+                    test(ti as u32, at(ia), at(ib), at(ic));
+                }
+            }
+            None => {
+                for (ti, &[ia, ib, ic]) in self.tris.iter().enumerate() {
+                    test(ti as u32, shear(ia), shear(ib), shear(ic));
+                }
+            }
         }
         ev.sort_unstable_by(|a, b| a.t.total_cmp(&b.t).then(a.delta.cmp(&b.delta)));
         let normal = |e: &PolyEvent| {
@@ -527,7 +557,7 @@ impl Polyhedron {
             if before <= 0 && w > 0 {
                 enter = Crossing::new(e.t, normal(e), leaf);
             } else if before > 0 && w <= 0 {
-                out.push(Interval::new(enter, Crossing::new(e.t, normal(e), leaf)));
+                out.push_interval(Interval::new(enter, Crossing::new(e.t, normal(e), leaf)));
             }
         }
     }
@@ -537,10 +567,41 @@ impl Polyhedron {
         if !self.bbox.contains(p) {
             return false;
         }
+        if let Some(c) = &self.convex {
+            return c.contains(p);
+        }
         let mut out = Intervals::new();
         self.ray_intervals(&Ray::new(p, PROBE_DIR), LeafId(0), &mut out);
         out.iter().any(|iv| iv.enter.t <= 0.0 && 0.0 <= iv.exit.t)
     }
+}
+
+/// A vertex in the sheared frame of a ray (the ray is the `z` axis).
+type Sheared = (f64, f64, f64);
+
+/// Polyhedra with at most this many points shear each once per ray.
+const SHEAR_ONCE_MAX: usize = 16;
+
+/// The watertight crossing of the `z` axis with the sheared triangle `(a, b, c)`: its `t`
+/// and `+1` when the triangle faces the ray, else `−1`; `None` when the axis misses it.
+#[inline]
+fn crossing(a: Sheared, b: Sheared, c: Sheared) -> Option<(f64, i8)> {
+    let ((ax, ay, az), (bx, by, bz), (cx, cy, cz)) = (a, b, c);
+    let u = perturbed(cx * by - cy * bx, cy - by, bx - cx);
+    let v = perturbed(ax * cy - ay * cx, ay - cy, cx - ax);
+    let w = perturbed(bx * ay - by * ax, by - ay, ax - bx);
+    if !((u > 0.0 && v > 0.0 && w > 0.0) || (u < 0.0 && v < 0.0 && w < 0.0)) {
+        return None;
+    }
+    // Magnitudes: the perturbed signs only decide; the weights are the real ones.
+    let (u, v, w) = (cx * by - cy * bx, ax * cy - ay * cx, bx * ay - by * ax);
+    let det = u + v + w;
+    if det == 0.0 {
+        return None;
+    }
+    let t = (u * az + v * bz + w * cz) / det;
+    // det > 0: the triangle faces the ray (its normal is against `d`).
+    Some((t, if det > 0.0 { 1 } else { -1 }))
 }
 
 /// The sign of an edge function at the perturbed point `(ε, ε²)`: the value itself, or

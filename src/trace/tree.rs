@@ -331,6 +331,23 @@ impl<'t> Tracer<'t> {
         self.tree
     }
 
+    /// True when the tree is one convex primitive (a sphere, a box, a cylinder or cone, a
+    /// convex polyhedron, under any affine map): a ray leaving its surface outward cannot
+    /// meet it again.
+    pub fn is_convex(&self) -> bool {
+        let Some(n) = self.nodes.get(self.root as usize) else {
+            return false;
+        };
+        let Kind::Leaf(l) = n.kind else {
+            return false;
+        };
+        match &self.leaves[l as usize].shape {
+            Shape::Sphere(_) | Shape::Cuboid(_) | Shape::Cylinder(_) => true,
+            Shape::Polyhedron(p) => p.convex_planes().is_some(),
+            Shape::Linear { .. } | Shape::Rotate { .. } => false,
+        }
+    }
+
     /// Polyhedra repaired while building.
     pub fn warnings(&self) -> &[TraceWarning] {
         &self.warnings
@@ -495,11 +512,13 @@ impl<'t> Tracer<'t> {
     pub fn leaving(&self, hit: &Hit, dir: DVec3) -> Leaving {
         let ray = Ray::new(hit.point, dir);
         let tol = merge_tolerance(&ray, self.scale);
-        let cos = hit
-            .normal
-            .normalize_or_zero()
-            .dot(dir.normalize_or_zero())
-            .abs();
+        // |cos| of the angle to the surface, with one square root (a zero vector gives 0).
+        let norms = hit.normal.length_squared() * dir.length_squared();
+        let cos = if norms > 0.0 {
+            hit.normal.dot(dir).abs() / norms.sqrt()
+        } else {
+            0.0
+        };
         let amp = 1.0 / cos.max(1e-6);
         Leaving {
             ray,
