@@ -26,6 +26,9 @@ pub struct MeshArgs {
     /// Print nothing on standard error but errors.
     #[arg(short, long)]
     pub quiet: bool,
+    /// Keep the dense grid mesh: no edge-collapse simplification.
+    #[arg(long)]
+    pub no_simplify: bool,
 }
 
 /// A mesh made, validated and measured (shared with `csgkit study mesh`).
@@ -40,10 +43,12 @@ pub fn mesh_and_validate(
     model: &csgkit::lang::Model,
     tree: &csgkit::csg::LoweredTree,
     tolerance: Option<f64>,
+    simplify: bool,
     quiet: bool,
 ) -> Result<Meshed, ExitCode> {
     let options = MeshOptions {
         tolerance,
+        simplify,
         ..MeshOptions::default()
     };
     let bar = crate::progress_bar(quiet, "chunks meshed");
@@ -62,7 +67,11 @@ pub fn mesh_and_validate(
             return Err(ExitCode::from(1));
         }
     };
-    let report = validate(&output.mesh);
+    // Simplification validates its result (to repair what it broke); reuse that.
+    let report = match &output.validation {
+        Some(r) => r.clone(),
+        None => validate(&output.mesh),
+    };
     if !report.is_printable() {
         eprintln!(
             "error: the mesh failed validation; this is a bug in csgkit's mesher, please report it with the model.\n{report}"
@@ -113,7 +122,13 @@ pub fn run(args: &MeshArgs) -> ExitCode {
     let Some((model, tree)) = crate::load_lowered(&args.model, args.quiet) else {
         return ExitCode::from(1);
     };
-    let meshed = match mesh_and_validate(&model, &tree, args.tolerance, args.quiet) {
+    let meshed = match mesh_and_validate(
+        &model,
+        &tree,
+        args.tolerance,
+        !args.no_simplify,
+        args.quiet,
+    ) {
         Ok(m) => m,
         Err(code) => return code,
     };
@@ -141,6 +156,10 @@ fn json(m: &Meshed, exact: Option<f64>) -> String {
     let volume = o.mesh.signed_volume();
     let j = serde_json::json!({
         "triangles": o.mesh.triangle_count(),
+        "triangles_before_simplify": o.simplified.as_ref().map(|s| s.triangles_before),
+        "max_deviation_before_simplify": o.simplified.as_ref().map(|s| s.deviation_before.max),
+        "simplify_budget": o.simplified.as_ref().map(|s| s.budget),
+        "simplify_rounds": o.simplified.as_ref().map(|s| s.rounds),
         "vertices": o.mesh.positions.len(),
         "seconds": m.seconds,
         "tolerance": o.tolerance,

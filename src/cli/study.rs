@@ -38,6 +38,9 @@ pub struct StudyMeshArgs {
     /// Print nothing on standard error but errors.
     #[arg(short, long)]
     pub quiet: bool,
+    /// Keep the dense grid meshes: no edge-collapse simplification.
+    #[arg(long)]
+    pub no_simplify: bool,
 }
 
 pub fn run(args: &StudyArgs) -> ExitCode {
@@ -50,6 +53,8 @@ struct Row {
     tolerance: f64,
     cells: u64,
     triangles: usize,
+    /// Before simplification (the grid mesh).
+    grid_triangles: usize,
     seconds: f64,
     volume_error: Option<f64>,
     deviation: f64,
@@ -78,7 +83,13 @@ fn mesh(args: &StudyMeshArgs) -> ExitCode {
     let mut rows = Vec::new();
     for k in 0..args.steps {
         let t = from * (to / from).powf(k as f64 / (args.steps - 1) as f64);
-        let m = match super::mesh::mesh_and_validate(&model, &tree, Some(t), args.quiet) {
+        let m = match super::mesh::mesh_and_validate(
+            &model,
+            &tree,
+            Some(t),
+            !args.no_simplify,
+            args.quiet,
+        ) {
             Ok(m) => m,
             Err(code) => return code,
         };
@@ -87,21 +98,33 @@ fn mesh(args: &StudyMeshArgs) -> ExitCode {
             tolerance: t,
             cells: m.output.cells_sampled,
             triangles: m.output.mesh.triangle_count(),
+            grid_triangles: m
+                .output
+                .simplified
+                .as_ref()
+                .map_or(m.output.mesh.triangle_count(), |s| s.triangles_before),
             seconds: m.seconds,
             volume_error: exact.filter(|e| *e != 0.0).map(|e| (v - e) / e),
             deviation: m.output.deviation.map_or(f64::NAN, |d| d.max),
         });
     }
     let mut out = format!(
-        "{:>12} {:>14} {:>12} {:>9} {:>13} {:>13}\n",
-        "tolerance", "cells_sampled", "triangles", "seconds", "volume_error", "max_deviation"
+        "{:>12} {:>14} {:>12} {:>14} {:>9} {:>13} {:>13}\n",
+        "tolerance",
+        "cells_sampled",
+        "triangles",
+        "grid_triangles",
+        "seconds",
+        "volume_error",
+        "max_deviation"
     );
     for r in &rows {
         out.push_str(&format!(
-            "{:>12.4e} {:>14} {:>12} {:>9.3} {:>13} {:>13.3e}\n",
+            "{:>12.4e} {:>14} {:>12} {:>14} {:>9.3} {:>13} {:>13.3e}\n",
             r.tolerance,
             r.cells,
             r.triangles,
+            r.grid_triangles,
             r.seconds,
             r.volume_error
                 .map_or("-".to_string(), |e| format!("{e:.3e}")),

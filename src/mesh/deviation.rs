@@ -28,7 +28,7 @@ pub struct Deviation {
 
 /// Distance from `p` to the surface along the line `p + t·dir`, |t| ≤ reach (`reach` if
 /// none is found).
-fn along(tracer: &Tracer<'_>, p: DVec3, dir: DVec3, reach: f64) -> f64 {
+pub fn along(tracer: &Tracer<'_>, p: DVec3, dir: DVec3, reach: f64) -> f64 {
     if dir == DVec3::ZERO {
         return reach;
     }
@@ -51,7 +51,7 @@ fn along(tracer: &Tracer<'_>, p: DVec3, dir: DVec3, reach: f64) -> f64 {
 /// bound, and along the three axes when neither finds a crossing (two solids touching,
 /// merged by the regularized booleans on both lines). A point where the field is 0 and no
 /// line finds a crossing counts as on the surface.
-fn distance(tracer: &Tracer<'_>, field: &DistanceField, p: DVec3, n: DVec3, h: f64) -> f64 {
+pub fn distance(tracer: &Tracer<'_>, field: &DistanceField, p: DVec3, n: DVec3, h: f64) -> f64 {
     let reach = 4.0 * h;
     let f = field.distance(p).abs();
     let d = along(tracer, p, n, reach);
@@ -76,6 +76,19 @@ pub fn measure(
     triangles: &[[u32; 3]],
     h: f64,
 ) -> Deviation {
+    let (at_vertices, at_centroids) = point_distances(tracer, field, positions, triangles, h);
+    summarize(positions, triangles, &at_vertices, &at_centroids)
+}
+
+/// The distances [`measure`] takes its maximum over: one per vertex (along its
+/// area-weighted normal) and one per triangle centroid (along the triangle's normal).
+pub fn point_distances(
+    tracer: &Tracer<'_>,
+    field: &DistanceField,
+    positions: &[DVec3],
+    triangles: &[[u32; 3]],
+    h: f64,
+) -> (Vec<f64>, Vec<f64>) {
     // Vertex normals: the area-weighted sum of their triangles' normals.
     let mut vn = vec![DVec3::ZERO; positions.len()];
     for t in triangles {
@@ -85,22 +98,42 @@ pub fn measure(
             vn[i as usize] += n;
         }
     }
-    let vertex_points = positions
+    let at_vertices = positions
         .par_iter()
         .zip(vn.par_iter())
-        .map(|(&p, n)| (distance(tracer, field, p, n.normalize_or_zero(), h), p));
-    let tri_points = triangles.par_iter().map(|t| {
-        let [a, b, c] = t.map(|i| positions[i as usize]);
-        let p = (a + b + c) / 3.0;
-        let n = (b - a).cross(c - a).normalize_or_zero();
-        (distance(tracer, field, p, n, h), p)
-    });
-    let all: Vec<(f64, DVec3)> = vertex_points.chain(tri_points).collect();
+        .map(|(&p, n)| distance(tracer, field, p, n.normalize_or_zero(), h))
+        .collect();
+    let at_centroids = triangles
+        .par_iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| positions[i as usize]);
+            let p = (a + b + c) / 3.0;
+            let n = (b - a).cross(c - a).normalize_or_zero();
+            distance(tracer, field, p, n, h)
+        })
+        .collect();
+    (at_vertices, at_centroids)
+}
+
+/// The maximum (and where) and mean of [`point_distances`]' output.
+pub fn summarize(
+    positions: &[DVec3],
+    triangles: &[[u32; 3]],
+    at_vertices: &[f64],
+    at_centroids: &[f64],
+) -> Deviation {
+    let centroid = |t: &[u32; 3]| t.iter().map(|&i| positions[i as usize]).sum::<DVec3>() / 3.0;
+    let all = at_vertices
+        .iter()
+        .zip(positions.iter().copied())
+        .chain(at_centroids.iter().zip(triangles.iter().map(centroid)));
     let mut max = 0.0;
     let mut at = DVec3::ZERO;
     let mut sum = 0.0;
-    for &(d, p) in &all {
+    let mut points = 0u64;
+    for (&d, p) in all {
         sum += d;
+        points += 1;
         if d > max {
             max = d;
             at = p;
@@ -109,11 +142,7 @@ pub fn measure(
     Deviation {
         max,
         at: at.to_array(),
-        mean: if all.is_empty() {
-            0.0
-        } else {
-            sum / all.len() as f64
-        },
-        points: all.len() as u64,
+        mean: if points == 0 { 0.0 } else { sum / points as f64 },
+        points,
     }
 }

@@ -43,6 +43,7 @@ mod indexed;
 pub mod nets;
 pub mod qef;
 pub mod refine;
+pub mod simplify;
 pub mod sparse;
 pub mod topology;
 pub mod validate;
@@ -71,7 +72,11 @@ pub struct MeshOptions {
     /// Refuse, with advice, a surface estimated to need more triangles than this.
     pub max_triangles: u64,
     /// Measure the deviation from the exact surface (two rays per vertex and triangle).
+    /// Simplification measures it regardless: its budget is the unsimplified mesh's.
     pub measure_deviation: bool,
+    /// Simplify the grid mesh by edge collapse within the exact-surface budget
+    /// ([`simplify`]).
+    pub simplify: bool,
 }
 
 impl Default for MeshOptions {
@@ -80,6 +85,7 @@ impl Default for MeshOptions {
             tolerance: None,
             max_triangles: 60_000_000,
             measure_deviation: true,
+            simplify: true,
         }
     }
 }
@@ -117,6 +123,10 @@ pub struct MeshOutput {
     pub thin_features: ThinFeatures,
     /// `None` when not measured.
     pub deviation: Option<Deviation>,
+    /// What simplification did (`None` when it was off).
+    pub simplified: Option<simplify::SimplifyStats>,
+    /// The validation of `mesh`, when simplification already ran it.
+    pub validation: Option<validate::MeshReport>,
     /// Wall-clock seconds of each stage, in order.
     pub stage_seconds: Vec<(&'static str, f64)>,
 }
@@ -378,15 +388,28 @@ fn assemble(
         .collect();
     let mesh = build_mesh(&positions, &tris, tree);
     clock.lap("refine");
-    let deviation = options.measure_deviation.then(|| {
+    let measure = |mesh: &IndexedMesh| {
         let p: Vec<DVec3> = mesh
             .positions
             .iter()
             .map(|&p| DVec3::from_array(p))
             .collect();
         deviation::measure(tracer, field, &p, &mesh.triangles, grid.h)
-    });
-    clock.lap("deviation");
+    };
+    let (mesh, deviation, simplified, validation) = if options.simplify {
+        let surface = simplify::Surface {
+            tracer,
+            field,
+            h: grid.h,
+        };
+        let s = simplify::simplify(&mesh, &surface);
+        clock.lap("simplify");
+        (s.mesh, Some(s.deviation), Some(s.stats), Some(s.report))
+    } else {
+        let deviation = options.measure_deviation.then(|| measure(&mesh));
+        clock.lap("deviation");
+        (mesh, deviation, None, None)
+    };
     Ok(MeshOutput {
         mesh,
         tolerance,
@@ -399,6 +422,8 @@ fn assemble(
         bisected,
         thin_features: thin,
         deviation,
+        simplified,
+        validation,
         stage_seconds: clock.laps,
     })
 }

@@ -1,0 +1,50 @@
+//! The acceptance test of a collapse against the exact solid: is a point within `ε` of the
+//! exact surface? A surface point found by the tracer at distance `d ≤ ε` proves it (the
+//! same upper bound the deviation report uses, [`crate::mesh::deviation`]); first along the
+//! given direction with a short ray, then by the deviation report's own distance (normal,
+//! field gradient, axes). A point is never accepted on the field's value alone, which is
+//! only a lower bound. Knows the tracer and the field.
+
+use glam::DVec3;
+
+use crate::mesh::deviation;
+use crate::mesh::refine::gradient;
+use crate::sdf::DistanceField;
+use crate::trace::Tracer;
+
+/// The exact solid, as the simplifier sees it.
+pub struct Surface<'a, 't> {
+    pub tracer: &'a Tracer<'t>,
+    pub field: &'a DistanceField,
+    /// The grid's cell size (the reach of the deviation report's searches).
+    pub h: f64,
+}
+
+impl Surface<'_, '_> {
+    /// True if a point of the exact surface lies within `eps` of `p` (searching along `dir`
+    /// first).
+    pub fn within(&self, p: DVec3, dir: DVec3, eps: f64) -> bool {
+        let reach = 2.0 * eps + 1e-12 * self.h;
+        if deviation::along(self.tracer, p, dir.normalize_or_zero(), reach) <= eps {
+            return true;
+        }
+        // The field is a lower bound on the distance: beyond eps, nothing can be closer.
+        if self.field.distance(p).abs() > eps {
+            return false;
+        }
+        deviation::distance(self.tracer, self.field, p, dir.normalize_or_zero(), self.h) <= eps
+    }
+
+    /// True if the deviation report will measure vertex `p` within `eps` whatever its
+    /// normal is then: it reports either a distance it found within twice the field's
+    /// value, or at most the distance along the field's gradient, so both are held to `eps`.
+    pub fn vertex_within(&self, p: DVec3, eps: f64) -> bool {
+        2.0 * self.field.distance(p).abs() + 1e-12 * self.h <= eps
+            && deviation::along(
+                self.tracer,
+                p,
+                gradient(self.field, p, self.h),
+                4.0 * self.h,
+            ) <= eps
+    }
+}
