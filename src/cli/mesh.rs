@@ -122,16 +122,11 @@ pub fn run(args: &MeshArgs) -> ExitCode {
     let Some((model, tree)) = crate::load_lowered(&args.model, args.quiet) else {
         return ExitCode::from(1);
     };
-    let meshed = match mesh_and_validate(
-        &model,
-        &tree,
-        args.tolerance,
-        !args.no_simplify,
-        args.quiet,
-    ) {
-        Ok(m) => m,
-        Err(code) => return code,
-    };
+    let meshed =
+        match mesh_and_validate(&model, &tree, args.tolerance, !args.no_simplify, args.quiet) {
+            Ok(m) => m,
+            Err(code) => return code,
+        };
     if let Err(e) =
         csgkit::io::mesh_format::write_mesh(&args.output, &meshed.output.mesh, args.ascii)
     {

@@ -142,7 +142,11 @@ pub fn summarize(
     Deviation {
         max,
         at: at.to_array(),
-        mean: if points == 0 { 0.0 } else { sum / points as f64 },
+        mean: if points == 0 {
+            0.0
+        } else {
+            sum / points as f64
+        },
         points,
     }
 }

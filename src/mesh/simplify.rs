@@ -52,6 +52,7 @@ pub use collapse::{FEATURE_ANGLE_DEG, MAX_TURN_DEG, MIN_QUALITY};
 pub use exact::Surface;
 
 use glam::DVec3;
+use rayon::prelude::*;
 
 use super::deviation::{self, Deviation};
 use super::validate::{MeshReport, validate};
@@ -62,6 +63,11 @@ use super::{IndexedMesh, Part};
 pub const MAX_ROUNDS: u32 = 3;
 /// The budget's floor, in cell sizes (rounding of positions and of the tracer).
 pub const BUDGET_FLOOR: f64 = 1e-9;
+/// The sag allowance is this times `h²κ`: two thirds of the grid's own sag bound
+/// `1.5h²κ` (tests/mesh_volumes.rs), which leaves room for curvature estimated a little low.
+pub const SAG_ALLOWANCE: f64 = 1.0;
+/// No allowance exceeds this many cell sizes.
+pub const MAX_ALLOWANCE: f64 = 0.5;
 
 /// What simplification did.
 #[derive(Debug, Clone, PartialEq)]
@@ -69,8 +75,10 @@ pub struct SimplifyStats {
     pub triangles_before: usize,
     /// The unsimplified mesh's deviation.
     pub deviation_before: Deviation,
-    /// The budget `ε` every accepted collapse kept to.
+    /// The largest budget of any point: `max(D₀, largest sag allowance)`.
     pub budget: f64,
+    /// The budget every point has: `max(D₀, 1e-9·h)`.
+    pub base_budget: f64,
     /// Collapses applied in the last round.
     pub collapses: u64,
     /// Of which flat (accepted without rays).
@@ -106,7 +114,11 @@ fn part_keys(mesh: &IndexedMesh) -> Vec<u32> {
 
 /// Simplifies `mesh` (closed, from the mesher) within the budget (module docs).
 pub fn simplify(mesh: &IndexedMesh, surface: &Surface<'_, '_>) -> Simplified {
-    let positions: Vec<DVec3> = mesh.positions.iter().map(|&p| DVec3::from_array(p)).collect();
+    let positions: Vec<DVec3> = mesh
+        .positions
+        .iter()
+        .map(|&p| DVec3::from_array(p))
+        .collect();
     let keys = part_keys(mesh);
     let (at_vertices, at_centroids) = deviation::point_distances(
         surface.tracer,
@@ -116,20 +128,23 @@ pub fn simplify(mesh: &IndexedMesh, surface: &Surface<'_, '_>) -> Simplified {
         surface.h,
     );
     let before = deviation::summarize(&positions, &mesh.triangles, &at_vertices, &at_centroids);
-    let eps = before.max.max(BUDGET_FLOOR * surface.h);
-    // A vertex measured beyond half the budget could be measured beyond it once its normal
+    let base = before.max.max(BUDGET_FLOOR * surface.h);
+    let allowance = sag_allowance(surface, &positions, &mesh.triangles, &keys);
+    let largest = allowance.iter().copied().fold(0.0, f64::max);
+    // A vertex measured beyond half its budget could be measured beyond it once its normal
     // changes (the measure's first line may report up to twice the field's lower bound):
     // keep its star as it is.
     let mut frozen = vec![false; positions.len()];
     let far: Vec<u32> = (0..positions.len() as u32)
-        .filter(|&v| at_vertices[v as usize] > 0.5 * eps)
+        .filter(|&v| at_vertices[v as usize] > 0.5 * base.max(allowance[v as usize]))
         .collect();
     let identity: Vec<u32> = (0..positions.len() as u32).collect();
     let pre_frozen = freeze(&mesh.triangles, &identity, &far, &mut frozen);
     let mut stats = SimplifyStats {
         triangles_before: mesh.triangles.len(),
         deviation_before: before,
-        budget: eps,
+        budget: base.max(largest),
+        base_budget: base,
         collapses: 0,
         flat_collapses: 0,
         refused_exact: 0,
@@ -139,7 +154,15 @@ pub fn simplify(mesh: &IndexedMesh, surface: &Surface<'_, '_>) -> Simplified {
     };
     while stats.rounds < MAX_ROUNDS {
         stats.rounds += 1;
-        let out = collapse::decimate(&positions, &mesh.triangles, &keys, &frozen, surface, eps);
+        let out = collapse::decimate(
+            &positions,
+            &mesh.triangles,
+            &keys,
+            &frozen,
+            surface,
+            base,
+            &allowance,
+        );
         stats.collapses = out.collapses;
         stats.flat_collapses = out.flat_collapses;
         stats.refused_exact = out.refused_exact;
@@ -156,19 +179,26 @@ pub fn simplify(mesh: &IndexedMesh, surface: &Surface<'_, '_>) -> Simplified {
             surface.h,
         );
         let report = validate(&simplified);
-        let bad = offenders(&out.triangles, &report, &at_vertices, &at_centroids, eps);
-        if std::env::var("SIMPDBG").is_ok() {
-            let over_v = at_vertices.iter().filter(|&&d| d > eps).count();
-            let over_t = at_centroids.iter().filter(|&&d| d > eps).count();
-            let maxv = at_vertices.iter().cloned().fold(0.0, f64::max);
-            eprintln!("round {}: eps {eps:e} over vertices {over_v} (max {maxv:e}) over centroids {over_t}; problems {}: {report}", stats.rounds, report.problem_count());
-        }
+        let budget_of_vertex = |v: usize| base.max(out.allowance[v]);
+        let budget_of_centroid = |t: usize| {
+            let a = out.triangles[t].map(|v| out.allowance[v as usize]);
+            base.max(a[0].min(a[1]).min(a[2]))
+        };
+        let bad = offenders(
+            &out.triangles,
+            &report,
+            &at_vertices,
+            &at_centroids,
+            &budget_of_vertex,
+            &budget_of_centroid,
+        );
+
         if bad.as_ref().is_some_and(|b| b.is_empty()) {
             break;
         }
-        let newly = bad
-            .as_ref()
-            .map_or(0, |b| freeze(&mesh.triangles, &out.merged_into, b, &mut frozen));
+        let newly = bad.as_ref().map_or(0, |b| {
+            freeze(&mesh.triangles, &out.merged_into, b, &mut frozen)
+        });
         stats.frozen_vertices += newly;
         if newly == 0 {
             // Sound, or every problem lies where nothing was simplified (the input's own,
@@ -190,6 +220,69 @@ pub fn simplify(mesh: &IndexedMesh, surface: &Surface<'_, '_>) -> Simplified {
         report: validate(mesh),
         stats,
     }
+}
+
+/// Each vertex's sag allowance `min(h²·κ, h/2)` (module docs): `κ` is the largest
+/// curvature estimated across its edges that touch no feature vertex (0 for a vertex with
+/// none: its budget is the base), from the exact surface points and normals
+/// found along the vertex normals, `|n_a − n_b| / |s_a − s_b|` (exactly `1/R` on a sphere
+/// of radius `R`); 0 where a point is not found.
+fn sag_allowance(
+    surface: &Surface<'_, '_>,
+    positions: &[DVec3],
+    triangles: &[[u32; 3]],
+    keys: &[u32],
+) -> Vec<f64> {
+    let h = surface.h;
+    let mut normals = vec![DVec3::ZERO; positions.len()];
+    for t in triangles {
+        let [a, b, c] = t.map(|i| positions[i as usize]);
+        let n = (b - a).cross(c - a);
+        for &i in t {
+            normals[i as usize] += n;
+        }
+    }
+    let exact: Vec<Option<(DVec3, DVec3)>> = positions
+        .par_iter()
+        .zip(normals.par_iter())
+        .map(|(&p, &n)| {
+            // A point of another sheet (a touching solid) says nothing of this one's bend.
+            let cos = collapse::FEATURE_ANGLE_DEG.to_radians().cos();
+            surface
+                .point_along(p, n, 2.0 * h)
+                .filter(|&(_, m)| m.dot(n.normalize_or_zero()) >= cos)
+        })
+        .collect();
+    let (features, smooth, _) = collapse::feature_edges(positions, triangles, keys);
+    // Normals jump across a feature: only edges away from features measure curvature.
+    let mut on_feature = vec![false; positions.len()];
+    for (a, b) in features {
+        on_feature[a as usize] = true;
+        on_feature[b as usize] = true;
+    }
+    let mut kappa = vec![0.0f64; positions.len()];
+    for (a, b) in smooth {
+        if on_feature[a as usize] || on_feature[b as usize] {
+            continue;
+        }
+        let k = match (exact[a as usize], exact[b as usize]) {
+            (Some((sa, na)), Some((sb, nb))) if sa != sb => (na - nb).length() / (sa - sb).length(),
+            _ => f64::INFINITY,
+        };
+        for v in [a, b] {
+            kappa[v as usize] = kappa[v as usize].max(k);
+        }
+    }
+    kappa
+        .into_iter()
+        .map(|k| {
+            if k.is_finite() {
+                (SAG_ALLOWANCE * h * h * k).min(MAX_ALLOWANCE * h)
+            } else {
+                0.0
+            }
+        })
+        .collect()
 }
 
 /// The parts of the simplified mesh: the output triangles keep their input order, which is
@@ -225,11 +318,12 @@ fn offenders(
     report: &MeshReport,
     at_vertices: &[f64],
     at_centroids: &[f64],
-    eps: f64,
+    budget_of_vertex: &dyn Fn(usize) -> f64,
+    budget_of_centroid: &dyn Fn(usize) -> f64,
 ) -> Option<Vec<u32>> {
     let mut bad: Vec<u32> = Vec::new();
     for (v, &d) in at_vertices.iter().enumerate() {
-        if d > eps {
+        if d > budget_of_vertex(v) {
             bad.push(v as u32);
         }
     }
@@ -239,7 +333,7 @@ fn offenders(
         }
     };
     for (t, &d) in at_centroids.iter().enumerate() {
-        if d > eps {
+        if d > budget_of_centroid(t) {
             corners(t, &mut bad);
         }
     }
@@ -278,12 +372,7 @@ fn offenders(
 /// Freezes the input vertices merged into the `bad` output vertices, and their input
 /// neighbours (so the input triangles around them come back unchanged); returns how many
 /// were newly frozen.
-fn freeze(
-    triangles: &[[u32; 3]],
-    merged_into: &[u32],
-    bad: &[u32],
-    frozen: &mut [bool],
-) -> usize {
+fn freeze(triangles: &[[u32; 3]], merged_into: &[u32], bad: &[u32], frozen: &mut [bool]) -> usize {
     let seed: Vec<bool> = merged_into
         .iter()
         .map(|o| bad.binary_search(o).is_ok())

@@ -36,7 +36,7 @@ pub const MIN_QUALITY: f64 = 1e-3;
 const PLANAR: f64 = 1e-9;
 /// Candidates whose root-mean-square distance to their quadric's planes exceeds this many
 /// times the budget are not tried (they would fail the exact test; it also stops the loop).
-const HOPELESS: f64 = 4.0;
+const HOPELESS: f64 = 3.0;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Class {
@@ -55,6 +55,8 @@ pub struct Outcome {
     pub source: Vec<u32>,
     /// For each input vertex, the output vertex it was merged into.
     pub merged_into: Vec<u32>,
+    /// Each output vertex's sag allowance (the smallest of the input vertices merged).
+    pub allowance: Vec<f64>,
     pub collapses: u64,
     /// Collapses accepted without a ray because the region was flat (the surface, as a
     /// set, does not change).
@@ -81,7 +83,13 @@ type Key = u128;
 type Options = SmallVec<[(u32, u32, DVec3); 3]>;
 
 fn key(cost: f64, length: f64, a: u32, b: u32) -> Key {
-    let bits = |x: f64| if x < 1e-30 { 0u128 } else { (x as f32).to_bits() as u128 };
+    let bits = |x: f64| {
+        if x < 1e-30 {
+            0u128
+        } else {
+            (x as f32).to_bits() as u128
+        }
+    };
     bits(cost) << 96 | bits(length) << 64 | (a.min(b) as u128) << 32 | a.max(b) as u128
 }
 
@@ -102,7 +110,6 @@ struct Decimator<'a, 's, 't> {
     quadric: Vec<Quadric>,
     class: Vec<Class>,
     crease: Vec<[u32; 2]>,
-    stamp: Vec<u32>,
     /// Vertices with a candidate refused for its topology or shape, which a change of the
     /// triangles around them may make possible: tried again when that happens.
     refused: Vec<SmallVec<[u32; 2]>>,
@@ -110,27 +117,27 @@ struct Decimator<'a, 's, 't> {
     parent: Vec<u32>,
     origin: DVec3,
     surface: &'a Surface<'s, 't>,
-    eps: f64,
+    /// The budget's part every point has: the grid mesh's measured deviation.
+    base: f64,
+    /// Each vertex's sag allowance (see [`decimate`]); merged vertices keep the smaller.
+    allowance: Vec<f64>,
     heap: BinaryHeap<Reverse<Key>>,
     out: Outcome,
-    pushes: u64,
-    pops: u64,
-    dead: u64,
-    changed: u64,
-    refusals: u64,
 }
 
 /// Simplifies the closed mesh (`positions`, `triangles`, colour `keys` per triangle) so that
 /// every accepted collapse keeps the new vertex and the centroids and new edges' midpoints
-/// of the changed triangles within `eps` of the exact surface. `frozen` vertices take part
-/// in no collapse.
+/// of the changed triangles within the local budget of the exact surface:
+/// `max(base, min over the collapse's star of allowance)`, `allowance[v]` being vertex
+/// `v`'s sag allowance. `frozen` vertices take part in no collapse.
 pub fn decimate(
     positions: &[DVec3],
     triangles: &[[u32; 3]],
     keys: &[u32],
     frozen: &[bool],
     surface: &Surface<'_, '_>,
-    eps: f64,
+    base: f64,
+    allowance: &[f64],
 ) -> Outcome {
     let n = positions.len();
     let mut d = Decimator {
@@ -141,33 +148,69 @@ pub fn decimate(
         quadric: vec![Quadric::default(); n],
         class: vec![Class::Smooth; n],
         crease: vec![[u32::MAX; 2]; n],
-        stamp: vec![0; n],
         refused: vec![SmallVec::new(); n],
         alive: vec![true; n],
         parent: (0..n as u32).collect(),
         origin: positions.first().copied().unwrap_or(DVec3::ZERO),
         surface,
-        eps,
+        base,
+        allowance: allowance.to_vec(),
         heap: BinaryHeap::new(),
         out: Outcome::default(),
-        pushes: 0,
-        pops: 0,
-        dead: 0,
-        changed: 0,
-        refusals: 0,
     };
-    let t0 = std::time::Instant::now();
     d.build(keys, frozen);
-    let t1 = std::time::Instant::now();
     d.flat_passes();
-    let t2 = std::time::Instant::now();
     d.seed();
     d.run();
-    let t3 = std::time::Instant::now();
-    if std::env::var("SIMPDBG").is_ok() {
-        eprintln!("build {:?} flat {:?} queue {:?} flat collapses {}", t1 - t0, t2 - t1, t3 - t2, d.out.flat_collapses);
-    }
     d.finish()
+}
+
+/// Feature edges of a closed mesh: edges whose two triangles' normals differ by more than
+/// [`FEATURE_ANGLE_DEG`] or whose triangles have different `keys`; and the vertices on
+/// edges that are not used by exactly two triangles.
+pub fn feature_edges(
+    positions: &[DVec3],
+    triangles: &[[u32; 3]],
+    keys: &[u32],
+) -> (Vec<(u32, u32)>, Vec<(u32, u32)>, Vec<bool>) {
+    let normal = |t: [u32; 3]| {
+        let [a, b, c] = t.map(|i| positions[i as usize]);
+        (b - a).cross(c - a)
+    };
+    let mut half: Vec<(u32, u32, u32)> = Vec::with_capacity(triangles.len() * 3);
+    for (i, t) in triangles.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            half.push((a.min(b), a.max(b), i as u32));
+        }
+    }
+    half.sort_unstable();
+    let cos_feature = FEATURE_ANGLE_DEG.to_radians().cos();
+    let (mut features, mut smooth) = (Vec::new(), Vec::new());
+    let mut bad = vec![false; positions.len()];
+    let mut i = 0;
+    while i < half.len() {
+        let (a, b, _) = half[i];
+        let mut j = i;
+        while j < half.len() && half[j].0 == a && half[j].1 == b {
+            j += 1;
+        }
+        if j - i != 2 {
+            bad[a as usize] = true;
+            bad[b as usize] = true;
+        } else {
+            let (t1, t2) = (half[i].2 as usize, half[i + 1].2 as usize);
+            let (n1, n2) = (normal(triangles[t1]), normal(triangles[t2]));
+            let sharp = n1.dot(n2) < cos_feature * n1.length() * n2.length();
+            if sharp || keys[t1] != keys[t2] {
+                features.push((a, b));
+            } else {
+                smooth.push((a, b));
+            }
+        }
+        i = j;
+    }
+    (features, smooth, bad)
 }
 
 impl Decimator<'_, '_, '_> {
@@ -178,12 +221,7 @@ impl Decimator<'_, '_, '_> {
 
     /// Adjacency, quadrics and feature classes of the input.
     fn build(&mut self, keys: &[u32], frozen: &[bool]) {
-        let mut half: Vec<(u32, u32, u32)> = Vec::with_capacity(self.tris.len() * 3);
         for (i, t) in self.tris.iter().enumerate() {
-            for k in 0..3 {
-                let (a, b) = (t[k], t[(k + 1) % 3]);
-                half.push((a.min(b), a.max(b), i as u32));
-            }
             for &v in t {
                 self.vtris[v as usize].push(i as u32);
             }
@@ -192,36 +230,21 @@ impl Decimator<'_, '_, '_> {
             let n = self.normal(t);
             let area = 0.5 * n.length();
             if area > 0.0 {
-                let q = Quadric::plane(self.pos[t[0] as usize] - self.origin, n / (2.0 * area), area);
+                let q = Quadric::plane(
+                    self.pos[t[0] as usize] - self.origin,
+                    n / (2.0 * area),
+                    area,
+                );
                 for &v in &t {
                     self.quadric[v as usize] += q;
                 }
             }
         }
-        half.sort_unstable();
-        let cos_feature = FEATURE_ANGLE_DEG.to_radians().cos();
+        let (feature, _, bad) = feature_edges(&self.pos, &self.tris, keys);
         let mut features: Vec<SmallVec<[u32; 4]>> = vec![SmallVec::new(); self.pos.len()];
-        let mut bad = vec![false; self.pos.len()];
-        let mut i = 0;
-        while i < half.len() {
-            let (a, b, _) = half[i];
-            let mut j = i;
-            while j < half.len() && half[j].0 == a && half[j].1 == b {
-                j += 1;
-            }
-            if j - i != 2 {
-                bad[a as usize] = true;
-                bad[b as usize] = true;
-            } else {
-                let (t1, t2) = (half[i].2 as usize, half[i + 1].2 as usize);
-                let (n1, n2) = (self.normal(self.tris[t1]), self.normal(self.tris[t2]));
-                let sharp = n1.dot(n2) < cos_feature * n1.length() * n2.length();
-                if sharp || keys[t1] != keys[t2] {
-                    features[a as usize].push(b);
-                    features[b as usize].push(a);
-                }
-            }
-            i = j;
+        for (a, b) in feature {
+            features[a as usize].push(b);
+            features[b as usize].push(a);
         }
         for v in 0..self.pos.len() {
             self.class[v] = if bad[v] || frozen.get(v).copied().unwrap_or(false) {
@@ -237,6 +260,14 @@ impl Decimator<'_, '_, '_> {
                 }
             };
         }
+    }
+
+    /// The budget of a collapse whose star holds `vertices`.
+    fn budget(&self, vertices: impl Iterator<Item = u32>) -> f64 {
+        let allowance = vertices
+            .map(|w| self.allowance[w as usize])
+            .fold(f64::INFINITY, f64::min);
+        self.base.max(allowance.min(f64::MAX))
     }
 
     fn seed(&mut self) {
@@ -312,7 +343,8 @@ impl Decimator<'_, '_, '_> {
         } else {
             0.0
         };
-        if cost > (HOPELESS * self.eps / h).powi(2) {
+        let eps = self.budget([a, b].into_iter());
+        if cost > (HOPELESS * eps / h).powi(2) {
             return None;
         }
         let length = (pa - pb).length_squared() / (h * h);
@@ -323,7 +355,6 @@ impl Decimator<'_, '_, '_> {
     /// Queues edge `a b` under its current key, if it has an allowed collapse.
     fn push(&mut self, a: u32, b: u32) {
         if let Some((key, _)) = self.evaluate(a, b) {
-            self.pushes += 1;
             self.heap.push(Reverse(key));
         }
     }
@@ -348,7 +379,9 @@ impl Decimator<'_, '_, '_> {
                     continue;
                 }
                 remaining += 1;
-                if touched[u as usize] || curved[u as usize] || self.class[u as usize] != Class::Smooth
+                if touched[u as usize]
+                    || curved[u as usize]
+                    || self.class[u as usize] != Class::Smooth
                 {
                     continue;
                 }
@@ -359,7 +392,12 @@ impl Decimator<'_, '_, '_> {
                 let mut ring: SmallVec<[(f64, u32); 16]> = self
                     .neighbours(u)
                     .iter()
-                    .map(|&w| ((self.pos[w as usize] - self.pos[u as usize]).length_squared(), w))
+                    .map(|&w| {
+                        (
+                            (self.pos[w as usize] - self.pos[u as usize]).length_squared(),
+                            w,
+                        )
+                    })
                     .collect();
                 ring.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
                 for &(_, v) in &ring {
@@ -378,9 +416,6 @@ impl Decimator<'_, '_, '_> {
                     }
                 }
             }
-            if std::env::var("SIMPDBG").is_ok() {
-                eprintln!("pass removed {removed} of {remaining}");
-            }
             if removed * 100 < remaining.max(1) {
                 break;
             }
@@ -392,15 +427,11 @@ impl Decimator<'_, '_, '_> {
     /// collapse only queues the edges it creates.
     fn run(&mut self) {
         while let Some(Reverse(key)) = self.heap.pop() {
-            self.pops += 1;
             let (a, b) = ((key >> 32) as u32, key as u32);
             let Some((now, options)) = self.evaluate(a, b) else {
-                self.dead += 1;
                 continue;
             };
             if now != key {
-                self.changed += 1;
-                self.pushes += 1;
                 self.heap.push(Reverse(now));
                 continue;
             }
@@ -409,6 +440,7 @@ impl Decimator<'_, '_, '_> {
             let mut verdict = Verdict::Refused;
             for &(u, v, p) in &options {
                 let ring_v = self.neighbours(v);
+                let p = self.onto_surface(u, v, p);
                 verdict = self.try_collapse(u, v, p);
                 if let Verdict::Applied = verdict {
                     self.out.collapses += 1;
@@ -431,13 +463,32 @@ impl Decimator<'_, '_, '_> {
                 }
             }
             if let Verdict::Refused = verdict {
-                self.refusals += 1;
                 for (s, t) in [(a, b), (b, a)] {
                     if !self.refused[s as usize].contains(&t) {
                         self.refused[s as usize].push(t);
                     }
                 }
             }
+        }
+    }
+
+    /// A new point (not an endpoint) moved onto the exact surface along the normal of the
+    /// two vertices' triangles, when the surface is that near: the quadric minimiser of a
+    /// curved patch lies off it by about the chords' sag, which would cost the vertex test
+    /// half the budget.
+    fn onto_surface(&self, u: u32, v: u32, p: DVec3) -> DVec3 {
+        if p == self.pos[u as usize] || p == self.pos[v as usize] {
+            return p;
+        }
+        let n: DVec3 = [u, v]
+            .iter()
+            .flat_map(|&s| self.vtris[s as usize].iter())
+            .map(|&t| self.normal(self.tris[t as usize]))
+            .sum();
+        let reach = 2.0 * self.budget([u, v].into_iter());
+        match self.surface.point_along(p, n, reach) {
+            Some((q, _)) => q,
+            None => p,
         }
     }
 
@@ -500,7 +551,13 @@ impl Decimator<'_, '_, '_> {
                 changed.push((t, self.tris[t as usize]));
             }
         }
-        let moved = |w: u32| if w == u || w == v { p } else { self.pos[w as usize] };
+        let moved = |w: u32| {
+            if w == u || w == v {
+                p
+            } else {
+                self.pos[w as usize]
+            }
+        };
         for &(_, tri) in &changed {
             let old = self.normal(tri);
             let [a, b, c] = tri.map(moved);
@@ -564,9 +621,10 @@ impl Decimator<'_, '_, '_> {
                 .map(|c| c.1)
                 .chain([self.tris[t0 as usize], self.tris[t1 as usize]])
         };
-        let Some(n0) = all().map(|t| self.normal(t)).max_by(|a, b| {
-            a.length_squared().total_cmp(&b.length_squared())
-        }) else {
+        let Some(n0) = all()
+            .map(|t| self.normal(t))
+            .max_by(|a, b| a.length_squared().total_cmp(&b.length_squared()))
+        else {
             return false;
         };
         let n0 = n0.normalize_or_zero();
@@ -582,8 +640,14 @@ impl Decimator<'_, '_, '_> {
     /// The new vertex, the centroid of every changed triangle and the midpoint of every new
     /// edge lie within the budget of the exact surface.
     fn near_surface(&self, u: u32, v: u32, p: DVec3, changed: &[(u32, [u32; 3])]) -> bool {
-        let eps = self.eps;
-        let moved = |w: u32| if w == u || w == v { p } else { self.pos[w as usize] };
+        let eps = self.budget(changed.iter().flat_map(|c| c.1).chain([u, v]));
+        let moved = |w: u32| {
+            if w == u || w == v {
+                p
+            } else {
+                self.pos[w as usize]
+            }
+        };
         let mut vertex_normal = DVec3::ZERO;
         // (ring vertex, summed normal of the new triangles on the spoke p → ring vertex)
         let mut spokes: SmallVec<[(u32, DVec3); 16]> = SmallVec::new();
@@ -606,9 +670,10 @@ impl Decimator<'_, '_, '_> {
         if !self.surface.within(p, vertex_normal, eps) || !self.surface.vertex_within(p, eps) {
             return false;
         }
-        spokes
-            .iter()
-            .all(|&(w, n)| self.surface.within(0.5 * (p + self.pos[w as usize]), n, eps))
+        spokes.iter().all(|&(w, n)| {
+            self.surface
+                .within(0.5 * (p + self.pos[w as usize]), n, eps)
+        })
     }
 
     fn apply(&mut self, u: u32, v: u32, p: DVec3, t0: u32, t1: u32, changed: &[(u32, [u32; 3])]) {
@@ -649,23 +714,22 @@ impl Decimator<'_, '_, '_> {
         }
         let qu = self.quadric[u as usize];
         self.quadric[v as usize] += qu;
+        let au = self.allowance[u as usize];
+        let av = &mut self.allowance[v as usize];
+        *av = av.min(au);
         self.pos[v as usize] = p;
         self.alive[u as usize] = false;
         self.parent[u as usize] = v;
-        self.stamp[v as usize] += 1;
     }
 
     fn finish(mut self) -> Outcome {
-        if std::env::var("SIMPDBG").is_ok() {
-            eprintln!("dead {} changed {}", self.dead, self.changed);
-            eprintln!("pushes {} pops {} refused {} collapses {} flat {} unfaithful {}", self.pushes, self.pops, self.refusals, self.out.collapses, self.out.flat_collapses, self.out.refused_exact);
-        }
         let mut index = vec![u32::MAX; self.pos.len()];
         let mut positions = Vec::new();
         for (i, &alive) in self.alive.iter().enumerate() {
             if alive && !self.vtris[i].is_empty() {
                 index[i] = positions.len() as u32;
                 positions.push(self.pos[i]);
+                self.out.allowance.push(self.allowance[i]);
             }
         }
         for (t, tri) in self.tris.iter().enumerate() {

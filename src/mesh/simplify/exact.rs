@@ -10,7 +10,7 @@ use glam::DVec3;
 use crate::mesh::deviation;
 use crate::mesh::refine::gradient;
 use crate::sdf::DistanceField;
-use crate::trace::Tracer;
+use crate::trace::{Intervals, Ray, Tracer};
 
 /// The exact solid, as the simplifier sees it.
 pub struct Surface<'a, 't> {
@@ -33,6 +33,30 @@ impl Surface<'_, '_> {
             return false;
         }
         deviation::distance(self.tracer, self.field, p, dir.normalize_or_zero(), self.h) <= eps
+    }
+
+    /// The exact surface point nearest `p` along the line through it in direction `dir`
+    /// (within `reach`), and the exact unit normal there.
+    pub fn point_along(&self, p: DVec3, dir: DVec3, reach: f64) -> Option<(DVec3, DVec3)> {
+        let dir = dir.normalize_or_zero();
+        if dir == DVec3::ZERO {
+            return None;
+        }
+        let ray = Ray::new(p, dir);
+        let mut out = Intervals::new();
+        self.tracer.intervals(&ray, -reach, reach, &mut out);
+        let mut best: Option<(f64, DVec3, DVec3)> = None;
+        for iv in &out {
+            for c in [iv.enter, iv.exit] {
+                if !c.is_clipped()
+                    && c.normal != DVec3::ZERO
+                    && best.is_none_or(|b| c.t.abs() < b.0)
+                {
+                    best = Some((c.t.abs(), ray.at(c.t), c.normal));
+                }
+            }
+        }
+        best.map(|b| (b.1, b.2))
     }
 
     /// True if the deviation report will measure vertex `p` within `eps` whatever its
