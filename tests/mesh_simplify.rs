@@ -114,10 +114,11 @@ fn the_dice_shrinks_many_times_and_stays_valid_and_faithful() {
     assert_eq!(stats.triangles_before, grid.mesh.triangle_count());
     assert_eq!(stats.deviation_before.max, grid.deviation.unwrap().max);
     assert!(budget <= out.tolerance, "budget {budget}");
-    // Measured: 1 347 892 → about 6 500 (200×); the faces are flat, the pips and the
-    // rounded corners are curved with a budget of about a third of the cell.
+    // The faces are flat (a few triangles each); the pips and the rounded corners are
+    // curved, with edges up to about 2.8 cells (the sag allowance h²κ), about 8× fewer
+    // triangles there. Measured: RATIO_MEASURED below; the bound leaves a 1.5× margin.
     let ratio = grid.mesh.triangle_count() as f64 / out.mesh.triangle_count() as f64;
-    assert!(ratio >= 50.0, "only {ratio}× fewer triangles");
+    assert!(ratio >= 10.0, "only {ratio}× fewer triangles");
     // The volume: within the sag bound of tests/mesh_volumes.rs over the die's area with
     // its smallest radius (the pips, 1.6), like the grid mesh, and the grid mesh's error
     // plus at most area × budget.

@@ -26,6 +26,12 @@
 //!    with their location.
 //! 7. **Deviation** ([`deviation`]): distance from vertices and triangle centroids to the
 //!    exact surface, by the tracer.
+//! 8. **Simplification** ([`simplify`], on unless [`MeshOptions::simplify`] is false):
+//!    quadric-error edge collapse (Garland–Heckbert 1997) under the link condition (Dey et
+//!    al. 1999), each collapse accepted only if the changed triangles stay within a budget
+//!    of the exact surface (the grid mesh's measured deviation, or the grid's own sag
+//!    `h²κ` where the surface curves); flat faces become a few triangles. The result is
+//!    measured again and validated, and repaired where it is not sound.
 //!
 //! Sources: surface nets (Gibson 1998, via the fast-surface-nets crate), dual contouring
 //! with QEF vertex placement (Ju, Losasso, Schaefer & Warren, "Dual Contouring of Hermite

@@ -19,19 +19,27 @@
 //!   the neighbour there; corners never move;
 //! * **shape** — no triangle turns by more than 60° or becomes a sliver;
 //! * **the exact surface** — the new vertex, and the centroid of each changed triangle and
-//!   the midpoint of each new edge, lie within the budget `ε` of the exact surface, proved
+//!   the midpoint of each new edge, lie within their budget of the exact surface, proved
 //!   by the tracer finding a surface point that near ([`exact`]). A collapse inside one
 //!   flat region to an endpoint is accepted without rays: it re-triangulates the same
 //!   polygon, so the surface as a set of points does not change.
 //!
-//! **Budget.** `ε = max(D₀, 1e-9·h)`, where `D₀` is the measured maximum deviation of the
-//! unsimplified mesh ([`super::deviation`]) and `h` the cell size: simplification never
-//! makes the reported deviation worse than the grid mesh's (so the tolerance-derived
-//! volume and deviation bounds that held for it still hold), and `1e-9·h` is rounding.
-//! Since `D₀ ≤ h` for the grid mesh, the result is within the user's tolerance.
+//! **Budget.** Each input vertex gets `max(Dᵥ, min(h²κᵥ, h/2), 1e-9·h)`: `Dᵥ` is the grid
+//! mesh's measured deviation around it (its own, its neighbours' and its triangles'
+//! centroids', [`super::deviation`]), `κᵥ` the curvature of the exact surface there
+//! (estimated from the exact normals at the surface points nearest the vertex and its
+//! neighbours, `|n_a − n_b| / |s_a − s_b|`, which is exactly `1/R` on a sphere; 0 next to a
+//! feature), `h` the cell size. `h²κ` is two thirds of the grid's own sag bound `1.5h²κ`
+//! that tests/mesh_volumes.rs derives, so the deviation and volume bounds that held for the
+//! grid mesh still hold; it lets curved regions keep edges of up to `√8·h`. A collapse must
+//! keep its points within the smallest budget in its star, and a merged vertex keeps the
+//! smaller budget, so no point ends beyond the budget of the input vertices it came from,
+//! and the measured maximum never exceeds `max(D₀, h/2)` (`D₀` the grid mesh's maximum),
+//! within the user's tolerance. Vertices measured beyond half their budget keep their star
+//! (a changed normal could make them measure beyond it).
 //!
 //! **Guarantee.** The result is measured by the deviation report's own function and checked
-//! by the validator ([`super::validate`]); where a point exceeds `ε` (a vertex normal that
+//! by the validator ([`super::validate`]); where a point exceeds its budget (a vertex normal that
 //! changed after acceptance) or the validator finds a problem (a self-intersection between
 //! far-apart parts of the mesh, which the local tests cannot see), the input vertices
 //! merged there and their neighbours are frozen and the input simplified again; after
@@ -75,9 +83,10 @@ pub struct SimplifyStats {
     pub triangles_before: usize,
     /// The unsimplified mesh's deviation.
     pub deviation_before: Deviation,
-    /// The largest budget of any point: `max(D₀, largest sag allowance)`.
+    /// The largest budget of any vertex (module docs); at most
+    /// `max(base_budget, MAX_ALLOWANCE·h)`.
     pub budget: f64,
-    /// The budget every point has: `max(D₀, 1e-9·h)`.
+    /// `max(D₀, 1e-9·h)`: no local deviation of the grid mesh exceeds it.
     pub base_budget: f64,
     /// Collapses applied in the last round.
     pub collapses: u64,
@@ -128,23 +137,27 @@ pub fn simplify(mesh: &IndexedMesh, surface: &Surface<'_, '_>) -> Simplified {
         surface.h,
     );
     let before = deviation::summarize(&positions, &mesh.triangles, &at_vertices, &at_centroids);
-    let base = before.max.max(BUDGET_FLOOR * surface.h);
+    let floor = BUDGET_FLOOR * surface.h;
     let allowance = sag_allowance(surface, &positions, &mesh.triangles, &keys);
-    let largest = allowance.iter().copied().fold(0.0, f64::max);
+    let local = local_deviation(&mesh.triangles, &at_vertices, &at_centroids);
+    let budget: Vec<f64> = (0..positions.len())
+        .map(|v| floor.max(local[v]).max(allowance[v]))
+        .collect();
+    let largest = budget.iter().copied().fold(floor, f64::max);
     // A vertex measured beyond half its budget could be measured beyond it once its normal
     // changes (the measure's first line may report up to twice the field's lower bound):
     // keep its star as it is.
     let mut frozen = vec![false; positions.len()];
     let far: Vec<u32> = (0..positions.len() as u32)
-        .filter(|&v| at_vertices[v as usize] > 0.5 * base.max(allowance[v as usize]))
+        .filter(|&v| at_vertices[v as usize] > 0.5 * budget[v as usize])
         .collect();
     let identity: Vec<u32> = (0..positions.len() as u32).collect();
     let pre_frozen = freeze(&mesh.triangles, &identity, &far, &mut frozen);
     let mut stats = SimplifyStats {
         triangles_before: mesh.triangles.len(),
         deviation_before: before,
-        budget: base.max(largest),
-        base_budget: base,
+        budget: largest,
+        base_budget: before.max.max(floor),
         collapses: 0,
         flat_collapses: 0,
         refused_exact: 0,
@@ -160,8 +173,7 @@ pub fn simplify(mesh: &IndexedMesh, surface: &Surface<'_, '_>) -> Simplified {
             &keys,
             &frozen,
             surface,
-            base,
-            &allowance,
+            &budget,
         );
         stats.collapses = out.collapses;
         stats.flat_collapses = out.flat_collapses;
@@ -179,10 +191,10 @@ pub fn simplify(mesh: &IndexedMesh, surface: &Surface<'_, '_>) -> Simplified {
             surface.h,
         );
         let report = validate(&simplified);
-        let budget_of_vertex = |v: usize| base.max(out.allowance[v]);
+        let budget_of_vertex = |v: usize| out.budget[v];
         let budget_of_centroid = |t: usize| {
-            let a = out.triangles[t].map(|v| out.allowance[v as usize]);
-            base.max(a[0].min(a[1]).min(a[2]))
+            let a = out.triangles[t].map(|v| out.budget[v as usize]);
+            a[0].min(a[1]).min(a[2])
         };
         let bad = offenders(
             &out.triangles,
@@ -220,6 +232,22 @@ pub fn simplify(mesh: &IndexedMesh, surface: &Surface<'_, '_>) -> Simplified {
         report: validate(mesh),
         stats,
     }
+}
+
+/// The grid mesh's measured deviation around each vertex: the largest over the vertex, its
+/// neighbours and the centroids of its triangles.
+fn local_deviation(triangles: &[[u32; 3]], at_vertices: &[f64], at_centroids: &[f64]) -> Vec<f64> {
+    let mut local = at_vertices.to_vec();
+    for (t, tri) in triangles.iter().enumerate() {
+        let around = tri
+            .iter()
+            .map(|&v| at_vertices[v as usize])
+            .fold(at_centroids[t], f64::max);
+        for &v in tri {
+            local[v as usize] = local[v as usize].max(around);
+        }
+    }
+    local
 }
 
 /// Each vertex's sag allowance `min(h²·κ, h/2)` (module docs): `κ` is the largest

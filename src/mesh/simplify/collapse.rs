@@ -55,8 +55,8 @@ pub struct Outcome {
     pub source: Vec<u32>,
     /// For each input vertex, the output vertex it was merged into.
     pub merged_into: Vec<u32>,
-    /// Each output vertex's sag allowance (the smallest of the input vertices merged).
-    pub allowance: Vec<f64>,
+    /// Each output vertex's budget (the smallest of the input vertices merged).
+    pub budget: Vec<f64>,
     pub collapses: u64,
     /// Collapses accepted without a ray because the region was flat (the surface, as a
     /// set, does not change).
@@ -84,7 +84,7 @@ type Options = SmallVec<[(u32, u32, DVec3); 3]>;
 
 fn key(cost: f64, length: f64, a: u32, b: u32) -> Key {
     let bits = |x: f64| {
-        if x < 1e-30 {
+        if x < 1e-20 {
             0u128
         } else {
             (x as f32).to_bits() as u128
@@ -117,9 +117,7 @@ struct Decimator<'a, 's, 't> {
     parent: Vec<u32>,
     origin: DVec3,
     surface: &'a Surface<'s, 't>,
-    /// The budget's part every point has: the grid mesh's measured deviation.
-    base: f64,
-    /// Each vertex's sag allowance (see [`decimate`]); merged vertices keep the smaller.
+    /// Each vertex's budget (see [`decimate`]); merged vertices keep the smaller.
     allowance: Vec<f64>,
     heap: BinaryHeap<Reverse<Key>>,
     out: Outcome,
@@ -127,17 +125,16 @@ struct Decimator<'a, 's, 't> {
 
 /// Simplifies the closed mesh (`positions`, `triangles`, colour `keys` per triangle) so that
 /// every accepted collapse keeps the new vertex and the centroids and new edges' midpoints
-/// of the changed triangles within the local budget of the exact surface:
-/// `max(base, min over the collapse's star of allowance)`, `allowance[v]` being vertex
-/// `v`'s sag allowance. `frozen` vertices take part in no collapse.
+/// of the changed triangles within the local budget of the exact surface: the smallest
+/// `budget` of the vertices in the collapse's star (a merged vertex keeps the smaller of
+/// the two). `frozen` vertices take part in no collapse.
 pub fn decimate(
     positions: &[DVec3],
     triangles: &[[u32; 3]],
     keys: &[u32],
     frozen: &[bool],
     surface: &Surface<'_, '_>,
-    base: f64,
-    allowance: &[f64],
+    budget: &[f64],
 ) -> Outcome {
     let n = positions.len();
     let mut d = Decimator {
@@ -153,8 +150,7 @@ pub fn decimate(
         parent: (0..n as u32).collect(),
         origin: positions.first().copied().unwrap_or(DVec3::ZERO),
         surface,
-        base,
-        allowance: allowance.to_vec(),
+        allowance: budget.to_vec(),
         heap: BinaryHeap::new(),
         out: Outcome::default(),
     };
@@ -264,10 +260,10 @@ impl Decimator<'_, '_, '_> {
 
     /// The budget of a collapse whose star holds `vertices`.
     fn budget(&self, vertices: impl Iterator<Item = u32>) -> f64 {
-        let allowance = vertices
+        vertices
             .map(|w| self.allowance[w as usize])
-            .fold(f64::INFINITY, f64::min);
-        self.base.max(allowance.min(f64::MAX))
+            .fold(f64::INFINITY, f64::min)
+            .min(f64::MAX)
     }
 
     fn seed(&mut self) {
@@ -729,7 +725,7 @@ impl Decimator<'_, '_, '_> {
             if alive && !self.vtris[i].is_empty() {
                 index[i] = positions.len() as u32;
                 positions.push(self.pos[i]);
-                self.out.allowance.push(self.allowance[i]);
+                self.out.budget.push(self.allowance[i]);
             }
         }
         for (t, tri) in self.tris.iter().enumerate() {
@@ -757,5 +753,131 @@ impl Decimator<'_, '_, '_> {
         self.out.merged_into = merged;
         self.out.positions = positions;
         self.out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sdf::DistanceField;
+    use crate::trace::Tracer;
+
+    fn tree() -> crate::csg::LoweredTree {
+        let model = crate::lang::load_source(
+            std::path::Path::new("t.scad"),
+            "cube(2, center=true);".into(),
+            &Default::default(),
+        );
+        crate::csg::lower(&model.tree).expect("lowers")
+    }
+
+    /// Decimates with a budget so large that only topology and shape can refuse.
+    fn decimate_freely(positions: &[DVec3], triangles: &[[u32; 3]]) -> Outcome {
+        let tree = tree();
+        let tracer = Tracer::new(&tree).unwrap();
+        let field = DistanceField::new(&tree);
+        let surface = Surface {
+            tracer: &tracer,
+            field: &field,
+            h: 1.0,
+        };
+        let keys = vec![0; triangles.len()];
+        let frozen = vec![false; positions.len()];
+        let budget = vec![1e9; positions.len()];
+        decimate(positions, triangles, &keys, &frozen, &surface, &budget)
+    }
+
+    fn tetrahedron(offset: DVec3, first: u32) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+        let p = [
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(0.0, 1.0, 0.0),
+            DVec3::new(0.0, 0.0, 1.0),
+        ]
+        .map(|p| p + offset);
+        let t = [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]].map(|t| t.map(|i| i + first));
+        (p.to_vec(), t.to_vec())
+    }
+
+    #[test]
+    fn the_link_condition_keeps_a_tetrahedron_and_separate_shells() {
+        // Every edge of a tetrahedron has its two opposite vertices as common neighbours,
+        // but the opposite edge is in both stars: collapsing would leave two triangles
+        // back to back. Two tetrahedra share no edge, so they cannot merge either.
+        let (mut p, mut t) = tetrahedron(DVec3::ZERO, 0);
+        let (p2, t2) = tetrahedron(DVec3::new(0.5, 0.5, 0.5), 4);
+        p.extend(p2);
+        t.extend(t2);
+        let out = decimate_freely(&p, &t);
+        assert_eq!(out.collapses, 0);
+        assert_eq!(out.triangles.len(), 8);
+    }
+
+    #[test]
+    fn an_octahedron_collapses_no_further_than_a_closed_manifold() {
+        let p = [
+            DVec3::X,
+            DVec3::NEG_X,
+            DVec3::Y,
+            DVec3::NEG_Y,
+            DVec3::Z,
+            DVec3::NEG_Z,
+        ];
+        let t = [
+            [0, 2, 4],
+            [2, 1, 4],
+            [1, 3, 4],
+            [3, 0, 4],
+            [2, 0, 5],
+            [1, 2, 5],
+            [3, 1, 5],
+            [0, 3, 5],
+        ];
+        let out = decimate_freely(&p, &t);
+        // Closed: every directed edge once, its reverse once.
+        let mut directed: Vec<(u32, u32)> = out
+            .triangles
+            .iter()
+            .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+            .collect();
+        directed.sort_unstable();
+        let before = directed.len();
+        directed.dedup();
+        assert_eq!(
+            directed.len(),
+            before,
+            "an edge used twice in one direction"
+        );
+        for &(a, b) in &directed {
+            assert!(directed.binary_search(&(b, a)).is_ok(), "open edge {a} {b}");
+        }
+        // The smallest closed 2-manifold is the tetrahedron.
+        assert!(out.triangles.len() >= 4);
+        assert_eq!(
+            out.triangles.len() as u64,
+            8 - 2 * out.collapses,
+            "each collapse removes two triangles"
+        );
+    }
+
+    #[test]
+    fn quality_is_one_for_an_equilateral_triangle_and_small_for_a_sliver() {
+        let s = 3f64.sqrt() / 2.0;
+        let q = quality(DVec3::ZERO, DVec3::X, DVec3::new(0.5, s, 0.0));
+        assert!((q - 1.0).abs() < 1e-12);
+        let t = 1e-4;
+        let sliver = quality(DVec3::ZERO, DVec3::X, DVec3::new(0.5, t, 0.0));
+        // Area t/2, squared sides 1 + 2·(1/4 + t²): 2√3·t / (1.5 + 2t²).
+        let expected = 2.0 * 3f64.sqrt() * t / (1.5 + 2.0 * t * t);
+        assert!((sliver - expected).abs() < 1e-15, "{sliver}");
+    }
+
+    #[test]
+    fn keys_order_by_cost_then_length_then_vertices() {
+        assert!(key(1e-6, 5.0, 3, 9) < key(2e-6, 0.1, 0, 1));
+        assert!(key(0.0, 1.0, 7, 8) < key(0.0, 2.0, 0, 1));
+        assert!(key(0.0, 1.0, 1, 9) < key(0.0, 1.0, 2, 3));
+        // The pair names the edge whatever the order it is given in.
+        assert_eq!(key(0.5, 1.0, 4, 2), key(0.5, 1.0, 2, 4));
     }
 }

@@ -143,7 +143,8 @@ mod tests {
         let q = Quadric::plane(DVec3::new(3.0, 0.0, 0.0), n, 1.0);
         let r = DVec3::new(0.5, 0.5, 0.5);
         let x = q.minimiser(r);
-        assert!(q.error(x) < 1e-24);
+        // pᵀAp − 2bᵀp + c cancels terms of size d² = 1 here: rounding leaves ~1e-16.
+        assert!(q.error(x) < 1e-14);
         // Moved along the normal only.
         assert!((x - r).cross(n).length() < 1e-14);
     }
