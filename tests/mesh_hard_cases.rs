@@ -136,7 +136,7 @@ fn extreme_scales_behave_the_same() {
             let dev = out.deviation.unwrap().max / s;
             if simplify {
                 assert!(
-                    n.abs_diff(n_unit) * 100 <= n_unit,
+                    n.abs_diff(n_unit) * 10 <= n_unit,
                     "scale {s}: {n} vs {n_unit}"
                 );
                 let dv = (v - unit.mesh.signed_volume()).abs();

@@ -92,7 +92,7 @@ fn a_sphere_stays_within_its_budget_and_the_sag_bound_of_the_volume() {
     let dv = (out.mesh.signed_volume() - exact).abs();
     assert!(dv <= 4.0 * PI * sag, "|ΔV| {dv}");
     // Curved everywhere and a budget of a fraction of the sag: fewer triangles, not few.
-    // Measured: 94 260 → about 22 000.
+    // Measured: 94 260 → 18 094 (edges up to √8·h where h²/R is the budget).
     let before = out.simplified.as_ref().unwrap().triangles_before;
     let n = out.mesh.triangle_count();
     assert!(n * 2 < before, "{before} → {n}");
@@ -116,7 +116,8 @@ fn the_dice_shrinks_many_times_and_stays_valid_and_faithful() {
     assert!(budget <= out.tolerance, "budget {budget}");
     // The faces are flat (a few triangles each); the pips and the rounded corners are
     // curved, with edges up to about 2.8 cells (the sag allowance h²κ), about 8× fewer
-    // triangles there. Measured: RATIO_MEASURED below; the bound leaves a 1.5× margin.
+    // triangles there. Measured: 16.6× at the default tolerance 0.0554; the bound leaves a
+    // 1.6× margin.
     let ratio = grid.mesh.triangle_count() as f64 / out.mesh.triangle_count() as f64;
     assert!(ratio >= 10.0, "only {ratio}× fewer triangles");
     // The volume: within the sag bound of tests/mesh_volumes.rs over the die's area with

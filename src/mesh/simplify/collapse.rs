@@ -161,14 +161,13 @@ pub fn decimate(
     d.finish()
 }
 
+/// Feature edges, smooth edges, and vertices on non-manifold edges.
+pub type Features = (Vec<(u32, u32)>, Vec<(u32, u32)>, Vec<bool>);
+
 /// Feature edges of a closed mesh: edges whose two triangles' normals differ by more than
 /// [`FEATURE_ANGLE_DEG`] or whose triangles have different `keys`; and the vertices on
 /// edges that are not used by exactly two triangles.
-pub fn feature_edges(
-    positions: &[DVec3],
-    triangles: &[[u32; 3]],
-    keys: &[u32],
-) -> (Vec<(u32, u32)>, Vec<(u32, u32)>, Vec<bool>) {
+pub fn feature_edges(positions: &[DVec3], triangles: &[[u32; 3]], keys: &[u32]) -> Features {
     let normal = |t: [u32; 3]| {
         let [a, b, c] = t.map(|i| positions[i as usize]);
         (b - a).cross(c - a)

@@ -65,7 +65,7 @@ impl Quadric {
         let m = self.matrix();
         let (values, vectors) = symmetric_eigen(m);
         let top = values.abs().max_element();
-        if !(top > 0.0) {
+        if top.is_nan() || top <= 0.0 {
             return reference;
         }
         let residual = self.b - m * reference;
