@@ -216,31 +216,17 @@ impl<S: RayIntervals> Axis<'_, S> {
     }
 }
 
-/// The leaves a stretch of rays of signature `sig` between `beside` is not searched for,
-/// sorted: none where the rays saw nothing (any solid there was missed), else those crossed
-/// there or beside (a wall at the end of a piece belongs to the piece beside; a sliver of a
-/// leaf already crossed is not looked for).
-fn known_leaves<'s>(sig: &'s RaySig, beside: impl Iterator<Item = &'s RaySig>) -> Vec<u32> {
-    if sig.leaves.is_empty() {
+/// The leaves a stretch of rays (one signature, or a row's pieces) between `beside` is not
+/// searched for, sorted: none where the rays saw nothing (any solid there was missed), else
+/// those crossed there or beside (a wall at the end of a piece belongs to the piece beside;
+/// a sliver of a leaf already crossed is not looked for).
+fn known_leaves<'s>(stretch: &'s [RaySig], beside: impl Iterator<Item = &'s RaySig>) -> Vec<u32> {
+    if stretch.iter().all(|s| s.leaves.is_empty()) {
         return Vec::new();
     }
-    let mut known: Vec<u32> = std::iter::once(sig)
-        .chain(beside)
-        .flat_map(|s| s.ids.iter().copied())
-        .collect();
-    known.sort_unstable();
-    known.dedup();
-    known
-}
-
-/// [`known_leaves`] for a stretch of rows: none where every row saw nothing.
-fn known_rows(sig: &[RaySig], beside: &[Option<Vec<RaySig>>; 2]) -> Vec<u32> {
-    if sig.iter().all(|s| s.leaves.is_empty()) {
-        return Vec::new();
-    }
-    let mut known: Vec<u32> = sig
+    let mut known: Vec<u32> = stretch
         .iter()
-        .chain(beside.iter().flatten().flatten())
+        .chain(beside)
         .flat_map(|s| s.ids.iter().copied())
         .collect();
     known.sort_unstable();
@@ -277,7 +263,7 @@ impl<S: RayIntervals> Piecewise for Row<'_, '_, S> {
         let a = self.axis;
         a.search_hidden(
             sig,
-            &known_leaves(sig, beside.iter().flatten()),
+            &known_leaves(std::slice::from_ref(sig), beside.iter().flatten()),
             x0,
             x1,
             a.search_floor[0],
@@ -343,7 +329,7 @@ impl<S: RayIntervals> Piecewise for Plane<'_, '_, S> {
         let a = self.0;
         a.search_hidden(
             sig,
-            &known_rows(sig, beside),
+            &known_leaves(sig, beside.iter().flatten().flatten()),
             x0,
             x1,
             a.search_floor[1],
