@@ -9,8 +9,10 @@ and the machine it ran on.
 For each model:
 * the exact volume: a closed form where there is one, otherwise manifold3d's rebuild at a 1e-5
   target with its rigorous facet bound (tests/reference/manifold_ref.py);
-* csgkit: `csgkit mesh MODEL -o x.stl --tolerance T --json`, T adjusted (at most three runs) until
-  the reported volume error is at most --error; the last run's seconds and triangles are shown;
+* csgkit: `csgkit mesh MODEL -o x.stl --tolerance T --json`, with and without `--no-simplify`;
+  in each mode T is searched (at most six runs, from 1/500 of the diagonal, up while the volume
+  error stays within --error and down while it does not) for the coarsest T within the aim; the
+  main table shows the faster mode, a second table both;
 * manifold3d: the model rebuilt from its primitives with one segment count n for every circle,
   chosen from a run at n = 32 and the 1/n² law so that the volume error is about --error; the
   seconds are for building the solid (primitives, booleans, triangle count);
@@ -37,17 +39,23 @@ sys.path.insert(0, str(REPO / "tests" / "reference"))
 import manifold_ref  # noqa: E402
 
 PI = math.pi
+# Short name (for --models) → (name in the table, model, closed-form volume or None).
 MODELS = {
-    "dice": ("models/dice.scad", None),
-    "torus": ("fixtures/reference-models/torus_R2_r05.scad", 2 * PI**2 * 2 * 0.5**2),
-    "cube with three holes": (
+    "dice": ("dice", "models/dice.scad", None),
+    "torus": ("torus", "fixtures/reference-models/torus_R2_r05.scad", 2 * PI**2 * 2 * 0.5**2),
+    "holes": (
+        "cube with three holes",
         "bench/models/cube_three_holes.scad",
         10 - 1.5 * PI - (2 - math.sqrt(2)),
     ),
-    "1,000-sphere grid": ("models/sphere-grid.scad", 1000 * 4 / 3 * PI * 0.8**3),
-    "Menger sponge level 3": ("fixtures/reference-models/menger3.scad", (20 / 27) ** 3),
+    "spheres": ("1,000-sphere grid", "models/sphere-grid.scad", 1000 * 4 / 3 * PI * 0.8**3),
+    "menger": (
+        "Menger sponge level 3",
+        "fixtures/reference-models/menger3.scad",
+        (20 / 27) ** 3,
+    ),
 }
-QUICK = ["torus", "cube with three holes"]
+QUICK = ["torus", "holes"]
 
 
 def machine():
@@ -94,33 +102,75 @@ def manifold_run(tree, exact, error):
     return timed(n) + (n,)
 
 
+def csgkit_once(csgkit, model, tolerance, simplify, exact, tmp):
+    """(seconds, triangles, relative volume error, tolerance) of one `csgkit mesh` run, or an error."""
+    stl = Path(tmp) / "csgkit.stl"
+    flags = [] if simplify else ["--no-simplify"]
+    p = subprocess.run(
+        [csgkit, "mesh", str(model), "-o", str(stl), "--tolerance", repr(tolerance), "--json",
+         "--quiet"] + flags,
+        capture_output=True, text=True,
+    )
+    if p.returncode != 0:
+        return ("error: " + p.stderr.strip().splitlines()[-1]) if p.stderr.strip() else "error"
+    r = json.loads(p.stdout)
+    return r["seconds"], r["triangles"], r["mesh_volume"] / exact - 1.0, tolerance
+
+
+def csgkit_search(csgkit, model, diagonal, simplify, exact, error, tmp, runs=6):
+    """The coarsest tolerance found (at most `runs` runs) whose volume error is at most `error`.
+
+    Starts at 1/500 of the diagonal, then grows the tolerance while the error stays within the
+    aim and shrinks it while it does not; each step follows the error's growth with the
+    tolerance (squared on smooth parts, linear at edges), by a factor between 1.25 and 3.
+    Returns the passing run with the largest tolerance, else the last run.
+    """
+    tolerance = diagonal / 500
+    best, last = None, None
+    for _ in range(runs):
+        r = csgkit_once(csgkit, model, tolerance, simplify, exact, tmp)
+        if isinstance(r, str):
+            return best or r
+        last = r
+        rel = max(abs(r[2]), 1e-12)
+        if rel <= error:
+            if best is None or r[3] > best[3]:
+                best = r
+            step = min(3.0, max(1.25, math.sqrt(error / rel) * 0.9))
+            tolerance *= step
+        else:
+            step = max(1 / 3, min(0.8, math.sqrt(error / rel) * 0.9))
+            if best is not None:
+                # Between a pass and a failure: bisect geometrically.
+                tolerance = math.sqrt(best[3] * tolerance)
+                if tolerance / best[3] < 1.1:
+                    break
+            else:
+                tolerance *= step
+    return best or last
+
+
 def csgkit_run(csgkit, model, exact, error, tmp):
-    """Seconds, triangles, relative error of csgkit mesh, tolerance adjusted to `error`."""
+    """{"simplified": run, "grid": run}: each mode's coarsest run within `error`."""
     help_text = subprocess.run([csgkit, "--help"], capture_output=True, text=True).stdout
     if " mesh " not in help_text:
         return None
-    stl = Path(tmp) / "csgkit.stl"
     tree = tree_of(csgkit, model, tmp)
     lo, hi = (tree["root"]["bbox"][0], tree["root"]["bbox"][1])
     diagonal = math.dist(lo, hi)
-    tolerance = diagonal / 500
-    result = None
-    for _ in range(3):
-        p = subprocess.run(
-            [csgkit, "mesh", str(model), "-o", str(stl), "--tolerance", repr(tolerance), "--json",
-             "--quiet"],
-            capture_output=True, text=True,
-        )
-        if p.returncode != 0:
-            return ("error: " + p.stderr.strip().splitlines()[-1]) if p.stderr.strip() else "error"
-        r = json.loads(p.stdout)
-        rel = abs(r["mesh_volume"] / exact - 1.0)
-        result = (r["seconds"], r["triangles"], r["mesh_volume"] / exact - 1.0, tolerance)
-        if rel <= error:
-            break
-        # Volume error grows like the tolerance squared (smooth parts) to linearly (edges).
-        tolerance *= max(0.1, min(0.7, error / rel))
-    return result
+    return {
+        mode: csgkit_search(csgkit, model, diagonal, mode == "simplified", exact, error, tmp)
+        for mode in ("simplified", "grid")
+    }
+
+
+def fastest(runs):
+    """The faster of the two modes' runs that met the aim (else the simplified one)."""
+    ok = [(r[0], mode, r) for mode, r in runs.items() if isinstance(r, tuple)]
+    if not ok:
+        return "simplified", runs["simplified"]
+    _, mode, r = min(ok)
+    return mode, r
 
 
 def openscad_run(model, exact, timeout, tmp):
@@ -172,8 +222,10 @@ def main():
     print(f"Machine: {machine()}\n")
     rows = []
     openscad_version = ""
-    for name in names:
-        path, closed = MODELS[name]
+    for key in names:
+        if key not in MODELS:
+            sys.exit(f"unknown model {key!r}; the models are: {', '.join(MODELS)}")
+        name, path, closed = MODELS[key]
         model = REPO / path
         with tempfile.TemporaryDirectory() as tmp:
             tree = tree_of(args.csgkit, model, tmp)
@@ -191,11 +243,28 @@ def main():
           "| OpenSCAD triangles | OpenSCAD error |")
     print("|---" * 12 + "|")
     for name, exact, source, c, m, o in rows:
-        cs = cell(c, f" (T={c[3]:.3g})" if isinstance(c, tuple) else "")
+        mode, best = fastest(c) if isinstance(c, dict) else ("", c)
+        label = "" if not isinstance(best, tuple) else f" ({mode}, T={best[3]:.3g})"
+        cs = cell(best, label)
         ms = cell(m)
         os_ = cell(o)
         print(f"| {name} | {exact:.8g} ({source}) | {' | '.join(cs)} | {' | '.join(ms)} | {m[3]} "
               f"| {' | '.join(os_)} |")
+    print("\ncsgkit in both modes (simplified: edge collapse on; grid: --no-simplify), coarsest "
+          "tolerance found within the aim:\n")
+    print("| model | simplified s | triangles | error | T | grid s | triangles | error | T |")
+    print("|---" * 9 + "|")
+    for name, _, _, c, _, _ in rows:
+        if not isinstance(c, dict):
+            continue
+        cols = []
+        for mode in ("simplified", "grid"):
+            r = c[mode]
+            if isinstance(r, tuple):
+                cols += [f"{r[0]:.2f}", f"{r[1]:,}", f"{r[2]:+.2e}", f"{r[3]:.3g}"]
+            else:
+                cols += [str(r), "", "", ""]
+        print(f"| {name} | {' | '.join(cols)} |")
 
 
 if __name__ == "__main__":

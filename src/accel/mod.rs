@@ -116,6 +116,17 @@ impl Bvh {
     /// Builds a hierarchy over `boxes` (item `i` is `boxes[i]`), at most `max_per_leaf`
     /// items per leaf (fewer when items are expensive to test). Empty boxes never match.
     pub fn build(boxes: &[Aabb3], max_per_leaf: u32) -> Bvh {
+        Bvh::build_with(boxes, max_per_leaf, BvhBuildParams::medium_build())
+    }
+
+    /// [`Bvh::build`] with obvhs' fast preset (less search, fewer reinsertions), for trees
+    /// built once per query set over millions of boxes, such as a mesh's triangles for its
+    /// overlap test, where the build would otherwise cost more than the queries save.
+    pub fn build_for_overlap(boxes: &[Aabb3], max_per_leaf: u32) -> Bvh {
+        Bvh::build_with(boxes, max_per_leaf, BvhBuildParams::fast_build())
+    }
+
+    fn build_with(boxes: &[Aabb3], max_per_leaf: u32, mut params: BvhBuildParams) -> Bvh {
         // Empty boxes can never be hit: leave them out, so that no node is empty.
         let kept: Vec<u32> = (0..boxes.len() as u32)
             .filter(|&i| !boxes[i as usize].is_empty())
@@ -136,7 +147,6 @@ impl Bvh {
                 Aabb::new(lo, hi)
             })
             .collect();
-        let mut params = BvhBuildParams::medium_build();
         params.max_prims_per_leaf = max_per_leaf.max(1);
         let built = build_bvh2(&aabbs, params, &mut Duration::default());
         let mut nodes: Vec<Node> = built

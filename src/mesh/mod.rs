@@ -46,6 +46,7 @@ mod chunk;
 pub mod deviation;
 pub mod grid;
 mod indexed;
+pub mod local_field;
 pub mod nets;
 pub mod qef;
 pub mod refine;
@@ -67,6 +68,7 @@ use crate::sdf::DistanceField;
 use crate::trace::{TraceError, Tracer};
 use chunk::ChunkResult;
 use grid::{CHUNK, Grid, edge_key};
+use local_field::LocalField;
 use topology::SheetTable;
 
 /// How to mesh.
@@ -377,6 +379,9 @@ fn assemble(
         start = end;
     }
     let positions: Vec<DVec3> = placed.into_iter().map(|p| p.0).collect();
+    // The field pruned to boxes around the vertices: the same values as the whole field
+    // there, at the cost of the few leaves that matter (local_field's docs).
+    let local = LocalField::new(field, &positions, grid.h);
     let index = |key: u64| -> u32 {
         seeds
             .binary_search_by_key(&key, |s| s.0)
@@ -389,7 +394,7 @@ fn assemble(
         .map(|(q, c)| {
             let ring = q.ring.map(index);
             let colour = c.leaf.map_or(u32::MAX, |l| l.0);
-            (refine::split_quad(ring, &positions, field), colour)
+            (refine::split_quad(ring, &positions, &local), colour)
         })
         .collect();
     let mesh = build_mesh(&positions, &tris, tree);
@@ -400,7 +405,9 @@ fn assemble(
             .iter()
             .map(|&p| DVec3::from_array(p))
             .collect();
-        deviation::measure(tracer, field, &p, &mesh.triangles, grid.h)
+        let (at_vertices, at_centroids) =
+            deviation::point_distances(tracer, &local, &p, &mesh.triangles, grid.h);
+        deviation::summarize(&p, &mesh.triangles, &at_vertices, &at_centroids)
     };
     let (mesh, deviation, simplified, validation) = if options.simplify {
         let surface = simplify::Surface {

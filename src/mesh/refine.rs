@@ -7,6 +7,7 @@
 
 use glam::DVec3;
 
+use super::deviation::FieldAt;
 use super::grid::{Grid, edge_key, key_point};
 use super::qef::Qef;
 use super::topology::{SheetTable, edge_corners};
@@ -74,7 +75,7 @@ fn bisect(field: &DistanceField, a: DVec3, b: DVec3, a_inside: bool) -> EdgeCros
 }
 
 /// The unit gradient of the field by central differences of step `1e-4·h`.
-pub fn gradient<F: super::deviation::FieldAt + ?Sized>(field: &F, p: DVec3, h: f64) -> DVec3 {
+pub fn gradient<F: FieldAt + ?Sized>(field: &F, p: DVec3, h: f64) -> DVec3 {
     let e = 1e-4 * h;
     let d = |v: DVec3| field.at(p + v * e) - field.at(p - v * e);
     DVec3::new(d(DVec3::X), d(DVec3::Y), d(DVec3::Z)).normalize_or_zero()
@@ -133,7 +134,7 @@ pub fn place_vertex(
 /// both triangles non-degenerate and unfolded, preferring, for a quad that is not planar,
 /// the one whose midpoint is nearer the exact surface (a diagonal along a sharp edge lies on
 /// it), then the shorter.
-pub fn split_quad(ring: [u32; 4], pos: &[DVec3], field: &DistanceField) -> [[u32; 3]; 2] {
+pub fn split_quad<F: FieldAt + ?Sized>(ring: [u32; 4], pos: &[DVec3], field: &F) -> [[u32; 3]; 2] {
     let p = ring.map(|i| pos[i as usize]);
     let scale = (p[0] - p[2])
         .length_squared()
@@ -165,7 +166,7 @@ pub fn split_quad(ring: [u32; 4], pos: &[DVec3], field: &DistanceField) -> [[u32
         };
         let near = |k: usize| {
             let [i, _, m, _] = corners[k];
-            field.distance(0.5 * (p[i] + p[m])).abs()
+            field.at(0.5 * (p[i] + p[m])).abs()
         };
         if planar {
             (d(1) < d(0)) as usize

@@ -64,15 +64,15 @@
 
 mod collapse;
 mod exact;
-mod local;
+
 mod quadric;
 mod queue;
 
 pub use collapse::{FEATURE_ANGLE_DEG, MAX_TURN_DEG, MIN_QUALITY};
 pub use exact::Surface;
 
+use super::local_field::LocalField;
 use exact::Exact;
-use local::LocalField;
 
 use glam::DVec3;
 use rayon::prelude::*;

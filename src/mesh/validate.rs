@@ -41,7 +41,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 use super::IndexedMesh;
-use crate::accel::triangles::{TriangleBvh, triangle_box};
+use crate::accel::triangles::TriangleBvh;
 
 /// Self-intersecting pairs beyond this many are not listed (a hopeless mesh would
 /// otherwise need memory quadratic in its size); the report says it stopped.
@@ -519,41 +519,53 @@ fn self_intersections(
     degenerate: &[bool],
     corners: &[[[f64; 3]; 3]],
 ) -> (Vec<PairIssue>, bool) {
-    const CHUNK: usize = 4096;
+    // Tasks of the self-join, a fixed number at a time in parallel, so that the check can
+    // stop early on a hopeless mesh and still list the same pairs on every run.
+    const TASKS_PER_ROUND: usize = 256;
+    const TRIANGLES_PER_TASK: u32 = 2048;
     let bvh = TriangleBvh::build(corners);
-    let tested: Vec<usize> = (0..tris.len())
-        .filter(|&i| tris[i].is_some() && !degenerate[i])
+    let tested: Vec<bool> = (0..tris.len())
+        .map(|i| tris[i].is_some() && !degenerate[i])
         .collect();
-    let mut found = Vec::new();
-    for chunk in tested.chunks(CHUNK) {
-        let part: Vec<PairIssue> = chunk
+    let mut found: Vec<(usize, usize)> = Vec::new();
+    let mut stopped = false;
+    for round in bvh.pair_tasks(TRIANGLES_PER_TASK).chunks(TASKS_PER_ROUND) {
+        let part: Vec<Vec<(usize, usize)>> = round
             .par_iter()
-            .flat_map_iter(|&i| {
+            .map(|&task| {
                 let mut hits = Vec::new();
-                let t = tris[i].expect("tested");
-                bvh.for_each_meeting(&triangle_box(&corners[i]), |j| {
-                    let j = j as usize;
-                    if j > i
-                        && pair_intersects(&t, &corners[i], &tris[j].expect("in bvh"), &corners[j])
+                bvh.for_each_pair(task, |a, b| {
+                    let (i, j) = (a.min(b) as usize, a.max(b) as usize);
+                    if tested[i]
+                        && pair_intersects(
+                            &tris[i].expect("tested"),
+                            &corners[i],
+                            &tris[j].expect("in bvh"),
+                            &corners[j],
+                        )
                     {
-                        hits.push(j);
+                        hits.push((i, j));
                     }
                 });
-                hits.sort_unstable();
-                let at = centroid(&corners[i]);
-                hits.into_iter().map(move |j| PairIssue {
-                    triangles: [i, j],
-                    at,
-                })
+                hits
             })
             .collect();
-        found.extend(part);
+        found.extend(part.into_iter().flatten());
         if found.len() > MAX_LISTED_PAIRS {
-            found.truncate(MAX_LISTED_PAIRS);
-            return (found, true);
+            stopped = true;
+            break;
         }
     }
-    (found, false)
+    found.sort_unstable();
+    found.truncate(MAX_LISTED_PAIRS);
+    let issues = found
+        .into_iter()
+        .map(|(i, j)| PairIssue {
+            triangles: [i, j],
+            at: centroid(&corners[i]),
+        })
+        .collect();
+    (issues, stopped)
 }
 
 fn centroid(c: &[[f64; 3]; 3]) -> [f64; 3] {

@@ -19,7 +19,7 @@ fn decimate_freely(positions: &[DVec3], triangles: &[[u32; 3]]) -> Outcome {
     let tree = tree();
     let tracer = Tracer::new(&tree).unwrap();
     let field = DistanceField::new(&tree);
-    let local = super::super::local::LocalField::new(&field, positions, 1.0);
+    let local = crate::mesh::local_field::LocalField::new(&field, positions, 1.0);
     let surface = Exact {
         tracer: &tracer,
         field: &local,

@@ -11,8 +11,8 @@
 
 use glam::DVec3;
 
-use super::local::LocalField;
 use crate::mesh::deviation::{self, FieldAt};
+use crate::mesh::local_field::LocalField;
 use crate::mesh::refine::gradient;
 use crate::sdf::DistanceField;
 use crate::trace::{Intervals, Ray, Tracer};
