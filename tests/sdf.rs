@@ -13,7 +13,10 @@ use csgkit::csg::lower;
 use csgkit::csg::lowered::{LeafId, LoweredTree, Primitive};
 use csgkit::lang::{LoadOptions, load_file, load_source};
 use csgkit::sdf::signed_distance;
-use csgkit::sdf::{DistanceField, PruneMode, Pruned, Tape, node_distance, profile_distance};
+use csgkit::sdf::{
+    DistanceField, KeepScratch, KeptLeaves, PruneMode, Pruned, Tape, node_distance,
+    profile_distance,
+};
 use glam::{DVec2, DVec3};
 
 fn lowered(text: &str) -> LoweredTree {
@@ -669,9 +672,18 @@ fn pruning_keeps_signs(tree: &LoweredTree, seed: u64) -> (usize, usize) {
     let bb = tree.bbox().unwrap();
     let mut rng = Rng(seed);
     let (mut pruned_leaves, mut total) = (0, 0);
+    let mut scratch = KeepScratch::default();
     let mut check_box = |tape: &Tape, b: &Aabb3, rng: &mut Rng| {
         for mode in [PruneMode::Values, PruneMode::Sign] {
             let pr = tape.prune(b, mode);
+            // The leaves alone, without the pruned tape: the same answer.
+            match (&pr, tape.kept_leaves(b, mode, &mut scratch)) {
+                (Pruned::Empty, KeptLeaves::Empty) | (Pruned::Full, KeptLeaves::Full) => {}
+                (Pruned::Tape(t), KeptLeaves::Leaves) => {
+                    assert_eq!(t.leaves(), scratch.leaves(), "{b:?}: other leaves kept")
+                }
+                (pr, kept) => panic!("{b:?}: prune {pr:?}, kept_leaves {kept:?}"),
+            }
             for _ in 0..60 {
                 let p = rng.point(b);
                 let v = f.distance(p);

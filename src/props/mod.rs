@@ -25,9 +25,10 @@ pub use silhouette::Line;
 
 use crate::csg::bounds::Aabb3;
 use crate::csg::lowered::LeafId;
-use crate::sdf::{PruneMode, Pruned, Tape};
+use crate::sdf::{KeepScratch, KeptLeaves, PruneMode, Pruned, Tape};
 use crate::trace::{Intervals, Ray};
 use glam::DVec3;
+use std::cell::RefCell;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Anything that answers a ray with its exact intervals (the tracer, or a test double).
@@ -147,22 +148,35 @@ impl RayIntervals for ExactSolid<'_, '_> {
 /// one child on one stretch and inside the other on the next), which pieces recover.
 const SPLITS: u32 = 3;
 
+thread_local! {
+    /// Buffers of [`ExactSolid::may_hide`]'s prunes, one set per thread.
+    static KEEP_SCRATCH: RefCell<KeepScratch> = RefCell::new(KeepScratch::default());
+}
+
 impl ExactSolid<'_, '_> {
     /// Whether `aabb` may hold surface of a leaf not in `known`, and if so how many such
     /// leaves the tape pruned to the box (sign-preserving) still reads; when it reads some,
     /// both halves of its longest side are tried in turn, `splits` times deep (an interval
     /// bound loses the dependence between a long box's parts, which pieces recover).
     fn may_hide(&self, tape: &Tape<'_>, aabb: &Aabb3, known: &[u32], splits: u32) -> Option<usize> {
-        let tape = match tape.prune(aabb, PruneMode::Sign) {
-            Pruned::Empty => return None,
-            Pruned::Full => return known.is_empty().then_some(usize::MAX),
-            Pruned::Tape(t) => t,
+        // The leaves of the row's tape pruned to the box, without building that tape (this
+        // runs for every pair of neighbouring rays the quadrature compares).
+        let unknown = KEEP_SCRATCH.with(|scratch| {
+            let mut scratch = scratch.borrow_mut();
+            match tape.kept_leaves(aabb, PruneMode::Sign, &mut scratch) {
+                KeptLeaves::Empty => Err(None),
+                KeptLeaves::Full => Err(known.is_empty().then_some(usize::MAX)),
+                KeptLeaves::Leaves => Ok(scratch
+                    .leaves()
+                    .iter()
+                    .filter(|l| known.binary_search(&l.0).is_err())
+                    .count()),
+            }
+        });
+        let unknown = match unknown {
+            Ok(n) => n,
+            Err(answer) => return answer,
         };
-        let unknown = tape
-            .leaves()
-            .iter()
-            .filter(|l| known.binary_search(&l.0).is_err())
-            .count();
         if unknown == 0 {
             return None;
         }
@@ -182,7 +196,7 @@ impl ExactSolid<'_, '_> {
         ];
         halves
             .iter()
-            .any(|h| self.may_hide(&tape, h, known, splits - 1).is_some())
+            .any(|h| self.may_hide(tape, h, known, splits - 1).is_some())
             .then_some(unknown)
     }
 }

@@ -109,6 +109,36 @@ pub enum Pruned<'a> {
     Tape(Tape<'a>),
 }
 
+/// Reusable buffers of [`Tape::kept_leaves`] (and of every prune's passes).
+#[derive(Debug, Default)]
+pub struct KeepScratch {
+    range: Vec<ValueRange>,
+    keep: Vec<bool>,
+    leaves: Vec<LeafId>,
+}
+
+impl KeepScratch {
+    /// The leaves of the last [`KeptLeaves::Leaves`] answer.
+    pub fn leaves(&self) -> &[LeafId] {
+        &self.leaves
+    }
+}
+
+/// What [`Tape::kept_leaves`] found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KeptLeaves {
+    Empty,
+    Full,
+    /// The surface may cross the box; [`KeepScratch::leaves`] lists what matters there.
+    Leaves,
+}
+
+enum Kept {
+    Empty,
+    Full,
+    Some(u32),
+}
+
 /// Leaf ranges over one box.
 pub(crate) struct Probe<'a> {
     field: &'a DistanceField,
@@ -182,40 +212,46 @@ impl TapeData {
         code::run(&self.code, |l| probe.leaf(l)).unwrap_or(ValueRange::point(f64::INFINITY))
     }
 
-    pub(crate) fn prune<'a>(
+    /// The two passes of [`TapeData::prune`] without the rebuild: value ranges over the box
+    /// bottom up, then top down which nodes are still needed (`scratch.keep`).
+    fn keep_pass(
         &self,
-        field: &'a DistanceField,
+        field: &DistanceField,
         aabb: &Aabb3,
         mode: PruneMode,
-    ) -> Pruned<'a> {
+        scratch: &mut KeepScratch,
+    ) -> Kept {
         let Some(root) = self.root else {
-            return Pruned::Empty;
+            return Kept::Empty;
         };
         if aabb.is_empty() {
-            return Pruned::Empty;
+            return Kept::Empty;
         }
         let probe = Probe::new(field, aabb);
         // Bottom-up ranges (the arena lists children first).
-        let mut range = Vec::with_capacity(self.nodes.len());
+        let range = &mut scratch.range;
+        range.clear();
         for n in &self.nodes {
             let r = match n {
                 TNode::Leaf(l) => probe.leaf(*l),
-                TNode::Min(c) => fold(c, &range, ValueRange::min),
-                TNode::Max(c) => fold(c, &range, ValueRange::max),
+                TNode::Min(c) => fold(c, range, ValueRange::min),
+                TNode::Max(c) => fold(c, range, ValueRange::max),
                 TNode::Neg(c) => range[*c as usize].neg(),
             };
             range.push(r);
         }
         let rr: ValueRange = range[root as usize];
         if rr.is_positive() {
-            return Pruned::Empty;
+            return Kept::Empty;
         }
         if rr.is_negative() {
-            return Pruned::Full;
+            return Kept::Full;
         }
         // Top-down: which nodes are still needed.
         let sign = mode == PruneMode::Sign;
-        let mut keep = vec![false; self.nodes.len()];
+        let keep = &mut scratch.keep;
+        keep.clear();
+        keep.resize(self.nodes.len(), false);
         keep[root as usize] = true;
         for i in (0..self.nodes.len()).rev() {
             if !keep[i] {
@@ -240,6 +276,49 @@ impl TapeData {
                 }
             }
         }
+        Kept::Some(root)
+    }
+
+    /// What [`TapeData::prune`] would keep over the box, without building the tape: empty,
+    /// full, or the leaves the pruned tape would read (sorted, each once, in
+    /// `scratch.leaves`). For callers that ask many boxes and need only the leaves.
+    pub(crate) fn kept_leaves(
+        &self,
+        field: &DistanceField,
+        aabb: &Aabb3,
+        mode: PruneMode,
+        scratch: &mut KeepScratch,
+    ) -> KeptLeaves {
+        match self.keep_pass(field, aabb, mode, scratch) {
+            Kept::Empty => KeptLeaves::Empty,
+            Kept::Full => KeptLeaves::Full,
+            Kept::Some(_) => {
+                scratch.leaves.clear();
+                for (n, &k) in self.nodes.iter().zip(&scratch.keep) {
+                    if let (TNode::Leaf(l), true) = (n, k) {
+                        scratch.leaves.push(LeafId(*l));
+                    }
+                }
+                scratch.leaves.sort_unstable();
+                scratch.leaves.dedup();
+                KeptLeaves::Leaves
+            }
+        }
+    }
+
+    pub(crate) fn prune<'a>(
+        &self,
+        field: &'a DistanceField,
+        aabb: &Aabb3,
+        mode: PruneMode,
+    ) -> Pruned<'a> {
+        let mut scratch = KeepScratch::default();
+        let root = match self.keep_pass(field, aabb, mode, &mut scratch) {
+            Kept::Empty => return Pruned::Empty,
+            Kept::Full => return Pruned::Full,
+            Kept::Some(root) => root,
+        };
+        let keep = &scratch.keep;
         // Rebuild the kept nodes; a min or max left with one child becomes that child,
         // and a double negation cancels.
         let mut new_index = vec![u32::MAX; self.nodes.len()];
@@ -354,6 +433,17 @@ impl<'a> Tape<'a> {
     /// tape, so pruning a pruned tape over a sub-box keeps them relative to the full field.
     pub fn prune(&self, aabb: &Aabb3, mode: PruneMode) -> Pruned<'a> {
         self.data.prune(self.field, aabb, mode)
+    }
+
+    /// What [`Tape::prune`] would keep over the box (empty, full, or which leaves, in
+    /// `scratch`), without building the pruned tape.
+    pub fn kept_leaves(
+        &self,
+        aabb: &Aabb3,
+        mode: PruneMode,
+        scratch: &mut KeepScratch,
+    ) -> KeptLeaves {
+        self.data.kept_leaves(self.field, aabb, mode, scratch)
     }
 
     /// The leaves this tape reads, sorted.

@@ -54,7 +54,7 @@ pub mod primitives;
 pub mod profile;
 pub mod tree;
 
-pub use bounds::{PruneMode, Pruned, Tape, ValueRange};
+pub use bounds::{KeepScratch, KeptLeaves, PruneMode, Pruned, Tape, ValueRange};
 pub use profile::Profile;
 pub use tree::{DistanceField, node_distance, signed_distance};
 
