@@ -103,9 +103,14 @@ def manifold_run(tree, exact, error):
 
 
 def csgkit_once(csgkit, model, tolerance, simplify, exact, tmp):
-    """(seconds, triangles, relative volume error, tolerance) of one `csgkit mesh` run, or an error."""
+    """(seconds, triangles, relative volume error, tolerance) of one `csgkit mesh` run, or an error.
+
+    The seconds are the whole command's wall time: reading the model, meshing, validating
+    and writing the STL (manifold3d's are only building the solid).
+    """
     stl = Path(tmp) / "csgkit.stl"
     flags = [] if simplify else ["--no-simplify"]
+    start = time.perf_counter()
     p = subprocess.run(
         [csgkit, "mesh", str(model), "-o", str(stl), "--tolerance", repr(tolerance), "--json",
          "--quiet"] + flags,
@@ -113,8 +118,9 @@ def csgkit_once(csgkit, model, tolerance, simplify, exact, tmp):
     )
     if p.returncode != 0:
         return ("error: " + p.stderr.strip().splitlines()[-1]) if p.stderr.strip() else "error"
+    wall = time.perf_counter() - start
     r = json.loads(p.stdout)
-    return r["seconds"], r["triangles"], r["mesh_volume"] / exact - 1.0, tolerance
+    return wall, r["triangles"], r["mesh_volume"] / exact - 1.0, tolerance
 
 
 def csgkit_search(csgkit, model, diagonal, simplify, exact, error, tmp, runs=6):
@@ -150,7 +156,7 @@ def csgkit_search(csgkit, model, diagonal, simplify, exact, error, tmp, runs=6):
     return best or last
 
 
-def csgkit_run(csgkit, model, exact, error, tmp):
+def csgkit_run(csgkit, model, exact, error, tmp, modes=("simplified", "grid")):
     """{"simplified": run, "grid": run}: each mode's coarsest run within `error`."""
     help_text = subprocess.run([csgkit, "--help"], capture_output=True, text=True).stdout
     if " mesh " not in help_text:
@@ -160,15 +166,15 @@ def csgkit_run(csgkit, model, exact, error, tmp):
     diagonal = math.dist(lo, hi)
     return {
         mode: csgkit_search(csgkit, model, diagonal, mode == "simplified", exact, error, tmp)
-        for mode in ("simplified", "grid")
+        for mode in modes
     }
 
 
-def fastest(runs):
-    """The faster of the two modes' runs that met the aim (else the simplified one)."""
-    ok = [(r[0], mode, r) for mode, r in runs.items() if isinstance(r, tuple)]
+def fastest(runs, error):
+    """The fastest of the modes' runs that met the aim (else the first mode's)."""
+    ok = [(r[0], mode, r) for mode, r in runs.items() if isinstance(r, tuple) and abs(r[2]) <= error]
     if not ok:
-        return "simplified", runs["simplified"]
+        return next(iter(runs.items()))
     _, mode, r = min(ok)
     return mode, r
 
@@ -217,6 +223,9 @@ def main():
     ap.add_argument("--openscad-timeout", type=float, default=300)
     ap.add_argument("--quick", action="store_true", help="only " + ", ".join(QUICK))
     ap.add_argument("--no-openscad", action="store_true")
+    ap.add_argument("--modes", default="simplified,grid",
+                    help="csgkit modes to search: simplified (edge collapse) and/or grid "
+                         "(--no-simplify)")
     args = ap.parse_args()
     names = QUICK if args.quick else (args.models.split(",") if args.models else list(MODELS))
     print(f"Machine: {machine()}\n")
@@ -230,7 +239,7 @@ def main():
         with tempfile.TemporaryDirectory() as tmp:
             tree = tree_of(args.csgkit, model, tmp)
             exact, source = exact_volume(tree, closed)
-            c = csgkit_run(args.csgkit, model, exact, args.error, tmp)
+            c = csgkit_run(args.csgkit, model, exact, args.error, tmp, args.modes.split(","))
             m = manifold_run(tree, exact, args.error)
             o = "skipped" if args.no_openscad else openscad_run(model, exact, args.openscad_timeout, tmp)
             if isinstance(o, tuple):
@@ -243,7 +252,7 @@ def main():
           "| OpenSCAD triangles | OpenSCAD error |")
     print("|---" * 12 + "|")
     for name, exact, source, c, m, o in rows:
-        mode, best = fastest(c) if isinstance(c, dict) else ("", c)
+        mode, best = fastest(c, args.error) if isinstance(c, dict) else ("", c)
         label = "" if not isinstance(best, tuple) else f" ({mode}, T={best[3]:.3g})"
         cs = cell(best, label)
         ms = cell(m)
@@ -259,7 +268,7 @@ def main():
             continue
         cols = []
         for mode in ("simplified", "grid"):
-            r = c[mode]
+            r = c.get(mode, "not run")
             if isinstance(r, tuple):
                 cols += [f"{r[0]:.2f}", f"{r[1]:,}", f"{r[2]:+.2e}", f"{r[3]:.3g}"]
             else:

@@ -54,7 +54,6 @@ pub fn mesh_and_validate(
     let bar = crate::progress_bar(quiet, "chunks meshed");
     let start = std::time::Instant::now();
     let result = mesh_solid_with_progress(tree, &options, &|_, n| bar.set_position(n));
-    let seconds = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
     let output = match result {
         Ok(o) => o,
@@ -72,6 +71,8 @@ pub fn mesh_and_validate(
         Some(r) => r.clone(),
         None => validate(&output.mesh),
     };
+    // Meshing and validation: the time until the mesh is known to be printable.
+    let seconds = start.elapsed().as_secs_f64();
     if !report.is_printable() {
         eprintln!(
             "error: the mesh failed validation; this is a bug in csgkit's mesher, please report it with the model.\n{report}"

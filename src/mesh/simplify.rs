@@ -21,7 +21,7 @@
 //! * **the exact surface** — the new vertex, and the centroid of each changed triangle and
 //!   the midpoint of each new edge, lie within their budget of the exact surface, proved
 //!   by the exact leaf's own distance where one exact leaf is all the solid in a small box
-//!   around the point ([`local`]), else by the tracer finding a surface point that near
+//!   around the point ([`super::local_field`]), else by the tracer finding a surface point that near
 //!   ([`exact`]). A collapse inside one flat region to an endpoint is accepted without
 //!   rays: it re-triangulates the same polygon, so the surface as a set of points does not
 //!   change.
@@ -49,7 +49,7 @@
 //! left to the caller's validation.
 //!
 //! **Cost.** The field is read through tapes pruned once to boxes of a few cells around
-//! the mesh ([`local`]): the same values as the whole tree's, from the few leaves that
+//! the mesh ([`super::local_field`]): the same values as the whole tree's, from the few leaves that
 //! matter there (a model of 1,000 spheres no longer evaluates 1,000 spheres per point). In
 //! most boxes one exact leaf is the whole solid, and its field *is* the distance to the
 //! surface: the acceptance tests and the measurements there read it instead of casting rays

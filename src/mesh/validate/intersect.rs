@@ -167,6 +167,15 @@ pub fn triangles_meet(t: &[P; 3], u: &[P; 3]) -> bool {
 pub fn meet_beyond_corner(p: &P, a: &P, b: &P, c: &P, d: &P) -> bool {
     let t = [*p, *a, *b];
     let u = [*p, *c, *d];
+    // Most pairs of a mesh end here, after two signs: if `a` and `b` lie strictly on one
+    // side of u's plane, every point of `t` but `p` does, so the triangles meet only at `p`
+    // (and the same with the roles swapped).
+    let strictly_beside = |x: &P, y: &P, o: &[P; 3]| {
+        orient(&o[0], &o[1], &o[2], x) * orient(&o[0], &o[1], &o[2], y) > 0
+    };
+    if strictly_beside(a, b, &u) || strictly_beside(c, d, &t) {
+        return false;
+    }
     if segment_meets_triangle(a, b, &u) || segment_meets_triangle(c, d, &t) {
         return true;
     }
