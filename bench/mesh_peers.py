@@ -105,12 +105,13 @@ def manifold_run(tree, exact, error):
 def csgkit_once(csgkit, model, tolerance, simplify, exact, tmp):
     """(seconds, triangles, relative volume error, tolerance) of one `csgkit mesh` run, or an error.
 
-    The seconds are the whole command's wall time: reading the model, meshing, validating
-    and writing the STL (manifold3d's are only building the solid).
+    The seconds are csgkit's own report: meshing and validating (wall time). They leave out
+    reading the model (milliseconds), writing the STL, and the exact volume the command
+    computes for its report (`csgkit volume` at 1e-6, up to seconds on the Menger sponge),
+    as manifold3d's leave out everything but building the solid.
     """
     stl = Path(tmp) / "csgkit.stl"
     flags = [] if simplify else ["--no-simplify"]
-    start = time.perf_counter()
     p = subprocess.run(
         [csgkit, "mesh", str(model), "-o", str(stl), "--tolerance", repr(tolerance), "--json",
          "--quiet"] + flags,
@@ -118,9 +119,8 @@ def csgkit_once(csgkit, model, tolerance, simplify, exact, tmp):
     )
     if p.returncode != 0:
         return ("error: " + p.stderr.strip().splitlines()[-1]) if p.stderr.strip() else "error"
-    wall = time.perf_counter() - start
     r = json.loads(p.stdout)
-    return wall, r["triangles"], r["mesh_volume"] / exact - 1.0, tolerance
+    return r["seconds"], r["triangles"], r["mesh_volume"] / exact - 1.0, tolerance
 
 
 def csgkit_search(csgkit, model, diagonal, simplify, exact, error, tmp, runs=6):
