@@ -203,6 +203,10 @@ impl Emitter {
                     radiance: area_radiance(4.0 * PI * radius * radius, 1.0),
                 }
             }
+            // The world builds the sky apart (`super::environment`).
+            LightShape::Environment { .. } => {
+                return Err(err("an environment is not a local light"));
+            }
         })
     }
 

@@ -4,7 +4,9 @@
 //! The parts: [`camera`] (pinhole and thin lens, a framing default), [`sampler`]
 //! (deterministic per-sample streams), [`optics`] (exact Fresnel, Snell, Beer, GGX),
 //! [`bsdf`] (opaque materials), [`lights`] (scene lights in render units, sampling, the
-//! default studio rig), [`world`] (hits, shadow rays, media for nested and touching glass),
+//! default studio rig), [`solid_lights`] (emissive solids sampled as lights),
+//! [`environment`] (the sky rays leaving the scene see), [`world`] (hits, shadow rays,
+//! visibility of solid-light samples, media for nested and touching glass),
 //! [`integrator`] (the `Integrator` trait; `whitted`, `path`, `debug`), [`film`] and
 //! [`engine`] (progressive tiles in parallel). [`prepare`] turns a tree and a scene into
 //! what [`engine::render`] needs.
@@ -20,11 +22,13 @@
 pub mod bsdf;
 pub mod camera;
 pub mod engine;
+pub mod environment;
 pub mod film;
 pub mod integrator;
 pub mod lights;
 pub mod optics;
 pub mod sampler;
+pub mod solid_lights;
 pub mod world;
 
 pub use camera::{CameraRays, framing_camera};

@@ -30,8 +30,11 @@ use crate::csg::lowered::{LKind, LNode, LeafId, LoweredTree, NodeId, Root};
 use crate::scene::{Material, Scene};
 use crate::trace::{Hit, Leaving, Ray, TraceError, Tracer};
 
+use super::environment::Environment;
 use super::lights::{Emitter, LightError, LightHit, studio_rig};
 use super::optics::beer_transmittance;
+use super::solid_lights::{SolidLight, SolidLights, SolidSample};
+use crate::scene::LightShape;
 
 /// Nesting depth of media tracked.
 const MAX_MEDIA: usize = 8;
@@ -215,7 +218,14 @@ pub struct World<'a> {
     object_convex: Vec<bool>,
     trees: &'a ObjectTrees,
     pub materials: Vec<Material>,
+    /// The local lights (point, spot and area lights).
     pub emitters: Vec<Emitter>,
+    /// The emissive solids sampled as lights (empty after
+    /// [`without_solid_light_sampling`](Self::without_solid_light_sampling)), and those lit
+    /// only when hit.
+    pub solid_lights: SolidLights,
+    /// The sky that rays leaving the scene see.
+    pub environment: Option<Environment>,
     pub has_glass: bool,
 }
 
@@ -256,8 +266,11 @@ impl<'a> World<'a> {
         let emitters = lights
             .iter()
             .enumerate()
+            .filter(|(_, l)| !matches!(l.shape, LightShape::Environment { .. }))
             .map(|(i, l)| Emitter::from_light(i, l))
             .collect::<Result<Vec<_>, _>>()?;
+        let environment = Environment::from_lights(&lights)?;
+        let solid_lights = SolidLights::build(tree, &scene.materials);
         let has_glass = scene
             .materials
             .iter()
@@ -286,8 +299,69 @@ impl<'a> World<'a> {
             trees: objects,
             materials: scene.materials.clone(),
             emitters,
+            solid_lights,
+            environment,
             has_glass,
         })
+    }
+
+    /// The same world with its emissive solids lit only when a path hits them (no
+    /// next-event estimation on them): the reference the sampled estimator is checked
+    /// against.
+    pub fn without_solid_light_sampling(mut self) -> World<'a> {
+        let mut leaves: Vec<LeafId> = self.solid_lights.lights.iter().map(|l| l.leaf).collect();
+        leaves.append(&mut self.solid_lights.hit_only);
+        leaves.sort();
+        self.solid_lights = SolidLights {
+            lights: Vec::new(),
+            hit_only: leaves,
+        };
+        self
+    }
+
+    /// The number of lights an integrator chooses among for next-event estimation: local
+    /// lights, sampled emissive solids, and the sky.
+    pub fn light_count(&self) -> usize {
+        self.emitters.len() + self.solid_lights.lights.len() + self.environment.is_some() as usize
+    }
+
+    /// The sampled emissive solid whose leaf is `leaf`, if any.
+    pub fn solid_light(&self, leaf: LeafId) -> Option<&SolidLight> {
+        // Few emissive leaves in practice, and sorted by leaf: a binary search.
+        let l = &self.solid_lights.lights;
+        l.binary_search_by_key(&leaf, |s| s.leaf)
+            .ok()
+            .map(|i| &l[i])
+    }
+
+    /// Does the ray from `hit` toward a sample of an emissive solid see that solid there,
+    /// from its emitting side? The closest hit must be the sample's leaf, front-facing, at
+    /// the sample's distance within the kernel's scale-aware window for a surface seen at
+    /// that angle (module docs of `solid_lights`).
+    pub fn solid_light_visible(
+        &self,
+        hit: &Hit,
+        medium: &Medium,
+        light: &SolidLight,
+        s: &SolidSample,
+    ) -> bool {
+        let r = self.leave(hit, s.wi);
+        let event = self.intersect(&r, medium);
+        let Some(Resolved::Opaque(h)) = self.resolve(medium, &event) else {
+            return false;
+        };
+        if h.leaf != light.leaf || h.normal.dot(s.wi) >= 0.0 {
+            return false;
+        }
+        let far = if hit.point.abs().max_element() > s.point.abs().max_element() {
+            hit.point
+        } else {
+            s.point
+        };
+        let cos = s.normal.dot(s.wi).abs().max(1e-6);
+        let window =
+            16.0 * crate::trace::merge_tolerance(&Ray::new(far, s.wi), self.tracer.scale()) / cos;
+        (h.t - s.distance).abs() <= window
     }
 
     pub fn material(&self, leaf: LeafId) -> &Material {

@@ -1,9 +1,12 @@
-//! `light(type = ..., ...)`: point, spot, rectangle, disk and sphere lights.
+//! `light(type = ..., ...)`: point, spot, rectangle, disk and sphere lights, and the
+//! environment (a sky at infinity).
 //!
 //! Every light has `color` (linear RGB ≥ 0, default white) and exactly one of `power`
 //! (total flux in watts) or, for the area lights, `radiance` (a number, or an RGB triple
-//! that multiplies `color`). Spot angles are half-angles in degrees; directions and
-//! normals are stored normalised.
+//! that multiplies `color`). The environment takes `radiance` only (it has no finite
+//! power), and optionally a gradient: `zenith` and `horizon`, both RGB ≥ 0, multiplying
+//! `color · radiance` straight up and at the horizon. Spot angles are half-angles in
+//! degrees; directions and normals are stored normalised.
 
 use super::args::{Args, quoted_list, show};
 use super::{Emission, Light, LightShape, SceneError};
@@ -52,6 +55,7 @@ const LIGHT_TYPES: &[(&str, &[&str])] = &[
         "sphere",
         &["center", "radius", "power", "radiance", "color"],
     ),
+    ("environment", &["radiance", "color", "zenith", "horizon"]),
 ];
 
 /// The names of the light types, in the order the documentation lists them.
@@ -107,11 +111,26 @@ pub(crate) fn light(statement: &SceneStatement) -> Result<Light, SceneError> {
         )
         .help("give its `power` in watts; `radiance` is for rectangle, disk and sphere lights"));
     }
+    if !params.contains(&"power")
+        && let Some(p) = statement
+            .args
+            .iter()
+            .find(|a| a.name.as_deref() == Some("power"))
+    {
+        return Err(SceneError::new(
+            format!("an {kind} light surrounds the scene, so it has no finite `power`"),
+            p.span,
+        )
+        .help("give its `radiance` (W·sr⁻¹·m⁻²), a number or [r, g, b]"));
+    }
     let args = Args::new(statement, format!("light(type = \"{kind}\")"), &allowed)?;
     let mut color = match args.get("color") {
         Some(c) => args.scale_rgb(c)?,
         None => DVec3::ONE,
     };
+    if *kind == "environment" {
+        return environment(&args, color);
+    }
     let emission = emission(&args, &mut color)?;
     let shape = match *kind {
         "point" => LightShape::Point {
@@ -175,6 +194,44 @@ fn emission(args: &Args, color: &mut DVec3) -> Result<Emission, SceneError> {
             )
         }
     }
+}
+
+/// `light(type = "environment", ...)`: `radiance` required, `zenith` and `horizon` both
+/// or neither.
+fn environment(args: &Args, mut color: DVec3) -> Result<Light, SceneError> {
+    if args.get("radiance").is_none() {
+        return Err(
+            SceneError::new(format!("{} needs `radiance`", args.what()), args.span()).help(
+                "add `radiance = L` (W·sr⁻¹·m⁻²): the sky has no finite power, so no `power`",
+            ),
+        );
+    }
+    let emission = emission(args, &mut color)?;
+    let gradient = match (args.get("zenith"), args.get("horizon")) {
+        (None, None) => None,
+        (Some(z), Some(h)) => Some((args.scale_rgb(z)?, args.scale_rgb(h)?)),
+        (Some(a), None) | (None, Some(a)) => {
+            return Err(SceneError::new(
+                format!(
+                    "{} has `{}` without `{}`",
+                    args.what(),
+                    a.name.as_deref().unwrap_or("?"),
+                    if a.name.as_deref() == Some("zenith") {
+                        "horizon"
+                    } else {
+                        "zenith"
+                    }
+                ),
+                a.span,
+            )
+            .help("a gradient needs both colours: `zenith = [r, g, b], horizon = [r, g, b]`"));
+        }
+    };
+    Ok(Light {
+        shape: LightShape::Environment { gradient },
+        color,
+        emission,
+    })
 }
 
 fn spot(args: &Args) -> Result<LightShape, SceneError> {

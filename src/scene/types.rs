@@ -66,6 +66,12 @@ pub enum LightShape {
         center: DVec3,
         radius: f64,
     },
+    /// Light from infinitely far in every direction (a sky), `color · radiance`; with a
+    /// `gradient` (zenith, horizon colours multiplying it), `horizon` at and below the
+    /// horizon blending linearly in the direction's z to `zenith` straight up.
+    Environment {
+        gradient: Option<(DVec3, DVec3)>,
+    },
 }
 
 #[derive(Debug, Clone, PartialEq)]

@@ -5,9 +5,12 @@
 //! their BRDF; mirrors and smooth metal recurse; glass splits into reflected and refracted
 //! rays weighted by the exact Fresnel reflectance (total internal reflection included),
 //! with Beer absorption along every segment inside, and media tracked by the world
-//! (nested and touching glass). No indirect diffuse light, no ambient term: shadow rays
-//! stop at glass, so shadows behind glass are black (the photon-mapping mode will fix
-//! that). Emissive solids glow but light nothing here. Knows nothing of the film.
+//! (nested and touching glass). Emissive solids that can be sampled
+//! ([`crate::render::solid_lights`]) light surfaces like area lights, N×N samples each;
+//! the sky ([`crate::render::environment`]) is seen by rays that leave the scene and
+//! lights surfaces by N×N stratified cosine-weighted shadow rays (sky occlusion). No
+//! indirect diffuse light, no ambient term: shadow rays stop at glass, so shadows behind
+//! glass are black (the photon-mapping mode will fix that). Knows nothing of the film.
 
 use glam::DVec3;
 
@@ -68,7 +71,10 @@ impl Whitted {
             emitted += h.radiance * world.transmittance(medium, h.t);
         });
         if t == f64::INFINITY {
-            return emitted;
+            let sky = world
+                .environment
+                .map_or(DVec3::ZERO, |e| e.radiance(r.ray.dir));
+            return emitted + sky * world.transmittance(medium, t);
         }
         let through = world.transmittance(medium, t);
         let wo = -r.ray.dir;
@@ -151,7 +157,7 @@ impl Whitted {
 }
 
 /// Direct light from every light at an opaque hit: `n_strata²` jittered samples for each
-/// area light, one for each point or spot light.
+/// area light, sampled emissive solid and the sky, one for each point or spot light.
 #[allow(clippy::too_many_arguments)]
 pub fn direct_light(
     world: &World,
@@ -194,5 +200,57 @@ pub fn direct_light(
         }
         l += sum * inv;
     }
+    let grid = n_strata;
+    let inv = 1.0 / (grid * grid) as f64;
+    for sl in &world.solid_lights.lights {
+        let mut sum = DVec3::ZERO;
+        for_strata(grid, s, |u, v| {
+            let Some(ss) = sl.sample(hit.point, u, v) else {
+                return;
+            };
+            let wi_local = frame.to_local(ss.wi);
+            if wi_local.z <= 0.0 {
+                return;
+            }
+            let f = bsdf.eval(wo_local, wi_local);
+            if f == DVec3::ZERO {
+                return;
+            }
+            stats.rays += 1;
+            if world.solid_light_visible(hit, &Medium::default(), sl, &ss) {
+                sum += f * sl.radiance * (wi_local.z / ss.pdf);
+            }
+        });
+        l += sum * inv;
+    }
+    if let Some(env) = &world.environment {
+        let mut sum = DVec3::ZERO;
+        for_strata(grid, s, |u, v| {
+            let (wi, pdf) = env.sample(frame.n, u, v);
+            let wi_local = frame.to_local(wi);
+            if wi_local.z <= 0.0 || pdf <= 0.0 {
+                return;
+            }
+            let f = bsdf.eval(wo_local, wi_local);
+            if f == DVec3::ZERO {
+                return;
+            }
+            stats.rays += 1;
+            if !world.occluded(hit, wi, f64::INFINITY) {
+                sum += f * env.radiance(wi) * (wi_local.z / pdf);
+            }
+        });
+        l += sum * inv;
+    }
     l
+}
+
+/// Calls `f(u, v)` at one jittered point in each cell of a `grid × grid` stratification.
+fn for_strata(grid: u32, s: &mut Sampler, mut f: impl FnMut(f64, f64)) {
+    for a in 0..grid {
+        for b in 0..grid {
+            let (ju, jv) = s.next_2d();
+            f((a as f64 + ju) / grid as f64, (b as f64 + jv) / grid as f64);
+        }
+    }
 }

@@ -1,0 +1,422 @@
+//! Emissive solids as lights that the integrators sample directly (next-event estimation):
+//! a point is drawn on the surface of an emissive leaf primitive, and the world keeps the
+//! sample only if the closest hit from the shading point toward it lands on that leaf, at
+//! that point, on its emitting (front) side ([`World::solid_light_visible`]). CSG hides
+//! parts of a primitive's surface (a subtracted hole, the outside of an intersection):
+//! those samples are rejected, which keeps the estimator unbiased (the density below is
+//! the density of the proposal, visible or not, exactly as a BSDF-sampled ray that hits
+//! the same point would evaluate it for multiple importance sampling).
+//!
+//! Strategies, by leaf primitive:
+//! * sphere under a similarity transform (rotation, uniform scale, mirror, translation),
+//!   seen from outside: a direction uniform in the cone the sphere subtends, its point the
+//!   nearer root (PBRT 4th ed. §6.2.4). Density `1 / (2π (1 − cos θ_max))` for directions
+//!   whose first crossing of the sphere is the hit point, 0 for the sphere's far side
+//!   (reachable only by BSDF sampling, which then gets MIS weight 1);
+//! * every other sphere, box and cylinder (cone frustum), and a sphere seen from inside or
+//!   from its surface: a point uniform in *local* surface area (box faces and cylinder
+//!   caps and side chosen by area), mapped by the leaf's affine transform. The world area
+//!   density at a point with world unit normal `n` is `|Mᵀ n| / (A_local |det M|)`
+//!   (`M` the linear part of `world_from_local`: a local area element `dA` maps to
+//!   `|det M| |M⁻ᵀ n_local| dA`, and `|M⁻ᵀ n_local| = 1 / |Mᵀ n|`), and per solid angle
+//!   `p_A d² / |cos θ_light|`;
+//! * polyhedra and extrusions: not sampled (they light the scene when a path hits them,
+//!   MIS weight 1); [`SolidLights::hit_only`] names them so the command can say so.
+//!
+//! Knows the lowered tree's leaves and materials; nothing of tracing (the world checks
+//! visibility) or of integrators.
+
+// `!(x > y)` is deliberate: it is true for NaN, which must be rejected.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use glam::{DAffine3, DMat3, DVec3};
+use std::f64::consts::PI;
+
+use crate::csg::lowered::{LeafId, LoweredTree, Primitive};
+use crate::scene::Material;
+
+use super::optics::{Frame, concentric_disk, uniform_cone, uniform_sphere};
+
+/// Points this close (relatively) to a sphere's surface count as on it: the cone would be
+/// a whole hemisphere or undefined there, so area sampling takes over.
+const CONE_MIN_REL: f64 = 1e-6;
+
+/// An emissive leaf that can be sampled.
+#[derive(Debug, Clone)]
+pub struct SolidLight {
+    /// Global leaf id (of the whole lowered tree).
+    pub leaf: LeafId,
+    /// Radiance emitted from the front side of its surface.
+    pub radiance: DVec3,
+    surface: LocalSurface,
+    world_from_local: DAffine3,
+    /// `Mᵀ` for the area density.
+    matrix_t: DMat3,
+    /// `A_local · |det M|`.
+    area_scale: f64,
+    /// Centre and radius when the leaf is a sphere under a similarity transform.
+    round: Option<(DVec3, f64)>,
+}
+
+/// A primitive's surface in its local frame ([`crate::csg::lowered`] module docs).
+#[derive(Debug, Clone, Copy)]
+enum LocalSurface {
+    Sphere { r: f64 },
+    Box { size: DVec3 },
+    Cylinder { h: f64, r1: f64, r2: f64 },
+}
+
+/// A sampled point on an emissive solid, seen from a shading point.
+#[derive(Debug, Clone, Copy)]
+pub struct SolidSample {
+    /// Unit direction from the shading point toward `point`.
+    pub wi: DVec3,
+    pub distance: f64,
+    pub point: DVec3,
+    /// Unit outward normal of the primitive at `point` (the solid's, up to sign).
+    pub normal: DVec3,
+    /// Density per unit solid angle at the shading point.
+    pub pdf: f64,
+}
+
+/// The emissive leaves of a scene: those sampled, and those lit only when hit.
+#[derive(Debug, Clone, Default)]
+pub struct SolidLights {
+    pub lights: Vec<SolidLight>,
+    /// Emissive leaves whose primitive has no sampler (polyhedra, extrusions).
+    pub hit_only: Vec<LeafId>,
+}
+
+impl SolidLights {
+    /// The emissive leaves of `tree` (`materials` indexed by leaf id) with non-zero
+    /// radiance.
+    pub fn build(tree: &LoweredTree, materials: &[Material]) -> SolidLights {
+        let mut out = SolidLights::default();
+        for (i, (leaf, m)) in tree.leaves.iter().zip(materials).enumerate() {
+            let Material::Emissive { radiance, .. } = m else {
+                continue;
+            };
+            if *radiance == DVec3::ZERO {
+                continue;
+            }
+            let surface = match leaf.primitive {
+                Primitive::Sphere { r } => LocalSurface::Sphere { r },
+                Primitive::Box { size } => LocalSurface::Box { size },
+                Primitive::Cylinder { h, r1, r2 } => LocalSurface::Cylinder { h, r1, r2 },
+                _ => {
+                    out.hit_only.push(LeafId(i as u32));
+                    continue;
+                }
+            };
+            let m = leaf.world_from_local.matrix3;
+            let area_scale = surface.area() * m.determinant().abs();
+            if !(area_scale > 0.0 && area_scale.is_finite()) {
+                continue;
+            }
+            let round = match surface {
+                LocalSurface::Sphere { r } => similarity_scale(m)
+                    .map(|s| (leaf.world_from_local.transform_point3(DVec3::ZERO), r * s)),
+                _ => None,
+            };
+            out.lights.push(SolidLight {
+                leaf: LeafId(i as u32),
+                radiance: *radiance,
+                surface,
+                world_from_local: leaf.world_from_local,
+                matrix_t: m.transpose(),
+                area_scale,
+                round,
+            });
+        }
+        out
+    }
+}
+
+/// The scale `s` if `m = s·Q` with `Q` orthogonal (to 1e-9 relative), else `None`.
+fn similarity_scale(m: DMat3) -> Option<f64> {
+    let g = m.transpose() * m;
+    let s2 = (g.x_axis.x + g.y_axis.y + g.z_axis.z) / 3.0;
+    let off = (g - DMat3::from_diagonal(DVec3::splat(s2))).to_cols_array();
+    (s2 > 0.0 && off.iter().all(|x| x.abs() <= 1e-9 * s2)).then(|| s2.sqrt())
+}
+
+impl LocalSurface {
+    fn area(&self) -> f64 {
+        match *self {
+            LocalSurface::Sphere { r } => 4.0 * PI * r * r,
+            LocalSurface::Box { size: s } => 2.0 * (s.x * s.y + s.y * s.z + s.z * s.x),
+            LocalSurface::Cylinder { h, r1, r2 } => {
+                PI * (r1 * r1 + r2 * r2 + (r1 + r2) * slant(h, r1, r2))
+            }
+        }
+    }
+
+    /// A point uniform in local area, with its unit outward normal.
+    fn sample(&self, u: f64, v: f64) -> (DVec3, DVec3) {
+        match *self {
+            LocalSurface::Sphere { r } => {
+                let n = uniform_sphere(u, v);
+                (n * r, n)
+            }
+            LocalSurface::Box { size } => {
+                let faces = [size.y * size.z, size.x * size.z, size.x * size.y];
+                let mut target = u * 2.0 * (faces[0] + faces[1] + faces[2]);
+                // Six faces: axis a, minus then plus side.
+                for k in 0..6 {
+                    let (a, sign) = (k / 2, if k % 2 == 0 { -1.0 } else { 1.0 });
+                    if target < faces[a] || k == 5 {
+                        let w = (target / faces[a]).clamp(0.0, 1.0);
+                        let (b, c) = ((a + 1) % 3, (a + 2) % 3);
+                        let mut p = DVec3::ZERO;
+                        p[a] = sign * 0.5 * size[a];
+                        p[b] = (w - 0.5) * size[b];
+                        p[c] = (v - 0.5) * size[c];
+                        let mut n = DVec3::ZERO;
+                        n[a] = sign;
+                        return (p, n);
+                    }
+                    target -= faces[a];
+                }
+                unreachable!("the loop returns at k = 5")
+            }
+            LocalSurface::Cylinder { h, r1, r2 } => {
+                let (bottom, top) = (PI * r1 * r1, PI * r2 * r2);
+                let side = PI * (r1 + r2) * slant(h, r1, r2);
+                let mut target = u * (bottom + top + side);
+                if target < bottom || target < bottom + top {
+                    let (r, z, nz, a) = if target < bottom {
+                        (r1, 0.0, -1.0, bottom)
+                    } else {
+                        target -= bottom;
+                        (r2, h, 1.0, top)
+                    };
+                    let (dx, dy) = concentric_disk((target / a).clamp(0.0, 1.0), v);
+                    return (DVec3::new(dx * r, dy * r, z), DVec3::new(0.0, 0.0, nz));
+                }
+                target -= bottom + top;
+                let w = (target / side).clamp(0.0, 1.0);
+                // Height fraction t with density ∝ r(t) = r1 + (r2 − r1) t: solve
+                // (r2 − r1)/2 t² + r1 t = w (r1 + r2)/2 in the cancellation-free form.
+                let c = w * 0.5 * (r1 + r2);
+                let disc = (r1 * r1 + w * (r2 * r2 - r1 * r1)).max(0.0);
+                let den = r1 + disc.sqrt();
+                let t = if den > 0.0 {
+                    (2.0 * c / den).min(1.0)
+                } else {
+                    w
+                };
+                let r = r1 + (r2 - r1) * t;
+                let phi = 2.0 * PI * v;
+                let (c, s) = (phi.cos(), phi.sin());
+                let n = DVec3::new(c * h, s * h, r1 - r2).normalize();
+                (DVec3::new(c * r, s * r, t * h), n)
+            }
+        }
+    }
+}
+
+fn slant(h: f64, r1: f64, r2: f64) -> f64 {
+    (h * h + (r1 - r2) * (r1 - r2)).sqrt()
+}
+
+impl SolidLight {
+    /// The cone strategy applies from `p` (module docs).
+    fn cone_from(&self, p: DVec3) -> Option<(DVec3, f64, f64)> {
+        let (c, r) = self.round?;
+        let d2 = (c - p).length_squared();
+        (d2 > r * r * (1.0 + CONE_MIN_REL)).then(|| {
+            let cos_max = (1.0 - r * r / d2).max(0.0).sqrt();
+            (c, r, cos_max)
+        })
+    }
+
+    /// World area density at a surface point with world unit normal `n`.
+    fn area_pdf(&self, n: DVec3) -> f64 {
+        (self.matrix_t * n).length() / self.area_scale
+    }
+
+    /// Samples a point of the surface as seen from `p`, `(u, v)` in [0, 1)²; `None` when
+    /// the sample is degenerate (the point is `p`, or seen exactly edge-on).
+    pub fn sample(&self, p: DVec3, u: f64, v: f64) -> Option<SolidSample> {
+        if let Some((c, r, cos_max)) = self.cone_from(p) {
+            let to_c = c - p;
+            let d = to_c.length();
+            let wi = Frame::new(to_c / d)
+                .to_world(uniform_cone(u, v, cos_max))
+                .normalize();
+            let t = nearer_root(p, wi, c, r)?;
+            let point = p + wi * t;
+            return Some(SolidSample {
+                wi,
+                distance: t,
+                point,
+                normal: ((point - c) / r).normalize(),
+                pdf: 1.0 / (2.0 * PI * (1.0 - cos_max)),
+            });
+        }
+        let (pl, nl) = self.surface.sample(u, v);
+        let point = self.world_from_local.transform_point3(pl);
+        // World normal: M⁻ᵀ n_local, normalised.
+        let normal = self.matrix_t.inverse().mul_vec3(nl).normalize();
+        let to = point - p;
+        let d2 = to.length_squared();
+        if !(d2 > 0.0) {
+            return None;
+        }
+        let distance = d2.sqrt();
+        let wi = to / distance;
+        let cos_l = normal.dot(wi).abs();
+        if !(cos_l > 0.0) {
+            return None;
+        }
+        let pdf = self.area_pdf(normal) * d2 / cos_l;
+        pdf.is_finite().then_some(SolidSample {
+            wi,
+            distance,
+            point,
+            normal,
+            pdf,
+        })
+    }
+
+    /// The solid-angle density with which [`sample`](Self::sample) from `p` proposes the
+    /// direction `wi` (unit) that first meets this leaf at `point`, where its world unit
+    /// normal is `normal` (either sign).
+    pub fn pdf(&self, p: DVec3, wi: DVec3, point: DVec3, normal: DVec3) -> f64 {
+        if let Some((c, _, cos_max)) = self.cone_from(p) {
+            // The cone proposes only the near side of the sphere.
+            return if (point - c).dot(wi) < 0.0 {
+                1.0 / (2.0 * PI * (1.0 - cos_max))
+            } else {
+                0.0
+            };
+        }
+        let cos_l = normal.dot(wi).abs();
+        if !(cos_l > 0.0) {
+            return 0.0;
+        }
+        self.area_pdf(normal) * (point - p).length_squared() / cos_l
+    }
+}
+
+/// The nearer positive root of a ray (unit direction) from outside a sphere.
+fn nearer_root(o: DVec3, d: DVec3, c: DVec3, r: f64) -> Option<f64> {
+    let oc = o - c;
+    let b = oc.dot(d);
+    let disc = b * b - (oc.length_squared() - r * r);
+    if !(disc >= 0.0) {
+        return None;
+    }
+    // −b − √disc without cancellation: (|oc|² − r²) / (−b + √disc).
+    let q = -b + disc.sqrt();
+    let t = (oc.length_squared() - r * r) / q;
+    (t > 0.0 && t.is_finite()).then_some(t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn light(surface: LocalSurface, world_from_local: DAffine3) -> SolidLight {
+        let m = world_from_local.matrix3;
+        let round = match surface {
+            LocalSurface::Sphere { r } => {
+                similarity_scale(m).map(|s| (world_from_local.translation, r * s))
+            }
+            _ => None,
+        };
+        SolidLight {
+            leaf: LeafId(0),
+            radiance: DVec3::ONE,
+            surface,
+            world_from_local,
+            matrix_t: m.transpose(),
+            area_scale: surface.area() * m.determinant().abs(),
+            round,
+        }
+    }
+
+    /// The area density integrates to one over the world surface: E[1 / p_A] over the
+    /// proposal is the world area, which for these shapes is known in closed form.
+    #[test]
+    fn area_density_integrates_to_the_world_area() {
+        let stretch = DAffine3::from_scale(DVec3::new(2.0, 3.0, 0.5));
+        let cases = [
+            (LocalSurface::Box { size: DVec3::ONE }, stretch, {
+                let s = DVec3::new(2.0, 3.0, 0.5);
+                2.0 * (s.x * s.y + s.y * s.z + s.z * s.x)
+            }),
+            (
+                LocalSurface::Cylinder {
+                    h: 2.0,
+                    r1: 1.0,
+                    r2: 0.25,
+                },
+                DAffine3::from_scale(DVec3::splat(1.5)),
+                2.25 * PI * (1.0 + 0.0625 + 1.25 * (4.0f64 + 0.5625).sqrt()),
+            ),
+            (
+                LocalSurface::Sphere { r: 1.0 },
+                DAffine3::from_scale(DVec3::new(1.0, 1.0, 3.0)),
+                // Prolate spheroid a = 1, c = 3: 2πa²(1 + c/(a e) asin e), e² = 1 − a²/c².
+                {
+                    let e = (1.0f64 - 1.0 / 9.0).sqrt();
+                    2.0 * PI * (1.0 + 3.0 / e * e.asin())
+                },
+            ),
+        ];
+        for (surface, xf, area) in cases {
+            let l = light(surface, xf);
+            let n = 1000;
+            let mut sum = 0.0;
+            for i in 0..n {
+                for j in 0..n {
+                    let (u, v) = ((i as f64 + 0.5) / n as f64, (j as f64 + 0.5) / n as f64);
+                    let (_, nl) = surface.sample(u, v);
+                    let nw = l.matrix_t.inverse().mul_vec3(nl).normalize();
+                    sum += 1.0 / l.area_pdf(nw);
+                }
+            }
+            let est = sum / (n * n) as f64;
+            // Stratified midpoints of a smooth integrand: far below 0.1 %.
+            assert!(
+                (est - area).abs() < 1e-3 * area,
+                "{surface:?}: {est} vs {area}"
+            );
+        }
+    }
+
+    #[test]
+    fn cone_and_area_samples_agree_with_their_densities() {
+        let sphere = light(
+            LocalSurface::Sphere { r: 0.5 },
+            DAffine3::from_scale_rotation_translation(
+                DVec3::splat(2.0),
+                glam::DQuat::from_rotation_x(0.3),
+                DVec3::new(0.0, 0.0, 4.0),
+            ),
+        );
+        assert!(sphere.round.is_some());
+        let cyl = light(
+            LocalSurface::Cylinder {
+                h: 1.0,
+                r1: 0.5,
+                r2: 0.5,
+            },
+            DAffine3::from_translation(DVec3::new(0.0, 0.0, 3.0)),
+        );
+        for l in [&sphere, &cyl] {
+            let p = DVec3::new(0.3, -0.2, 0.0);
+            for (u, v) in [(0.1, 0.2), (0.7, 0.9), (0.45, 0.05), (0.99, 0.5)] {
+                let s = l.sample(p, u, v).unwrap();
+                assert!((s.point - (p + s.wi * s.distance)).length() < 1e-12);
+                let pdf = l.pdf(p, s.wi, s.point, s.normal);
+                assert!((pdf - s.pdf).abs() < 1e-9 * s.pdf, "{pdf} vs {}", s.pdf);
+            }
+        }
+        // The far side of the sphere is never proposed by the cone.
+        let p = DVec3::ZERO;
+        let far = DVec3::new(0.0, 0.0, 5.0);
+        assert_eq!(sphere.pdf(p, DVec3::Z, far, DVec3::Z), 0.0);
+    }
+}
