@@ -163,6 +163,27 @@ pub fn run(args: &RenderArgs) -> ExitCode {
         if scene.default_lights {
             eprintln!("note: no light in the model: using the default studio lights");
         }
+        let hit_only = &world.solid_lights.hit_only;
+        if !hit_only.is_empty() && args.mode != Mode::Debug {
+            let mut names: Vec<&str> = hit_only
+                .iter()
+                .map(|l| tree.leaf(*l).primitive.name())
+                .collect();
+            names.sort_unstable();
+            names.dedup();
+            eprintln!(
+                "note: {} emissive primitive(s) ({}) light the scene only where a path hits \
+                 them: csgkit samples emissive spheres, boxes and cylinders directly, not \
+                 polyhedra or extrusions{}",
+                hit_only.len(),
+                names.join(", "),
+                if args.mode == Mode::Whitted {
+                    ", so in --mode whitted they glow but light nothing"
+                } else {
+                    ""
+                }
+            );
+        }
         if world.has_glass && args.mode == Mode::Whitted {
             eprintln!(
                 "note: shadow rays stop at glass in --mode whitted, so shadows behind glass are \

@@ -1,7 +1,9 @@
-//! Lights ready for rendering: every `scene::Light` converted to what the integrators use
-//! (intensity for point and spot lights, emitted radiance for area lights), with sampling
-//! by solid angle from a shading point, the matching density, and ray intersection (area
-//! lights are visible to the camera and end paths that hit them).
+//! Lights ready for rendering: every local `scene::Light` converted to what the
+//! integrators use (intensity for point and spot lights, emitted radiance for area
+//! lights), with sampling by solid angle from a shading point, the matching density, and
+//! ray intersection (area lights are visible to the camera and end paths that hit them).
+//! The sky is built apart ([`super::environment`]), and so are emissive solids
+//! ([`super::solid_lights`]).
 //!
 //! Power → radiance, for a Lambertian emitter of area A whose radiance is the same in every
 //! direction it emits (Φ = π·L·A per emitting side): one-sided rectangle or disk

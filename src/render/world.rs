@@ -18,7 +18,11 @@
 //!
 //! Leaving surfaces uses the kernel's [`Tracer::leaving`] (by leaf id and a scale-aware
 //! window), never a fixed epsilon. Area lights are not solids: they are intersected here,
-//! analytically, as emitting sheets that add light to a ray and let it pass.
+//! analytically, as emitting sheets that add light to a ray and let it pass. The world
+//! also holds the emissive solids the integrators sample ([`SolidLights`]) and decides
+//! whether a sample of one is seen ([`World::solid_light_visible`]: the closest hit,
+//! resolved as a BSDF-sampled ray's would be, is that leaf's front side at that distance),
+//! and the sky ([`Environment`]) that rays leaving the scene see.
 //!
 //! Knows the lowered tree, `trace`, `scene` and the lights; nothing of integrators.
 
