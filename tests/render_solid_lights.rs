@@ -229,3 +229,68 @@ fn partly_hidden_and_stretched_emitters_stay_unbiased() {
         assert!(hit.variance > 2.0 * nee.variance, "{src}");
     }
 }
+
+#[test]
+fn solid_lights_and_the_sky_keep_the_image_independent_of_threads() {
+    // As `tests/render_determinism.rs`, with every new light: the light choice and the
+    // samples come from each pixel sample's own stream.
+    let src = "translate([0, 0, -0.5]) cube([20, 20, 1], center = true);\n\
+               translate([0, 0, 2]) sphere(0.7);\n\
+               translate([2, 1, 1]) difference() { cube(1.5, center = true); sphere(0.9); }\n\
+               translate([-2, 1, 0]) cylinder(h = 2, r = 0.5);";
+    let tree = lowered(src);
+    let sky = csgkit::scene::Light {
+        shape: csgkit::scene::LightShape::Environment {
+            gradient: Some((DVec3::new(0.3, 0.5, 1.0), DVec3::ONE)),
+        },
+        color: DVec3::ONE,
+        emission: csgkit::scene::Emission::Radiance(0.5),
+    };
+    let sc = scene(
+        &tree,
+        |leaf| match leaf {
+            0 => diffuse(0.7),
+            1..=3 => Material::Emissive {
+                radiance: DVec3::new(6.0, 4.0, 2.0),
+                albedo: DVec3::splat(0.5),
+            },
+            _ => diffuse(0.5),
+        },
+        vec![sky],
+        Some(camera([6.0, -8.0, 5.0], [0.0, 0.0, 1.0], [0.0, 0.0, 1.0], 40.0)),
+    );
+    let objects = ObjectTrees::split(&tree);
+    let world = World::new(&tree, &objects, &sc).unwrap();
+    assert_eq!(world.solid_lights.lights.len(), 3, "sphere, cube and its hole");
+    let rays = CameraRays::new(sc.camera.as_ref().unwrap(), 32, 24).unwrap();
+    let whitted = Whitted {
+        max_depth: 4,
+        light_samples: 2,
+    };
+    let image = |threads: usize, integrator: &dyn Integrator, seed: u64| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let out = pool.install(|| {
+            render(
+                &world,
+                &rays,
+                integrator,
+                &Budget {
+                    spp: 4,
+                    time_limit: None,
+                    seed,
+                },
+                &|_, _| {},
+            )
+        });
+        let bits: Vec<u32> = out.film.to_rgb_f32().iter().map(|x| x.to_bits()).collect();
+        bits
+    };
+    for integrator in [&PATH as &dyn Integrator, &whitted] {
+        let a = image(1, integrator, 5);
+        assert_eq!(a, image(2, integrator, 5), "{}", integrator.name());
+        assert_ne!(a, image(2, integrator, 6), "{}", integrator.name());
+    }
+}

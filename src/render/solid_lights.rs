@@ -1,11 +1,12 @@
 //! Emissive solids as lights that the integrators sample directly (next-event estimation):
 //! a point is drawn on the surface of an emissive leaf primitive, and the world keeps the
-//! sample only if the closest hit from the shading point toward it lands on that leaf, at
-//! that point, on its emitting (front) side ([`World::solid_light_visible`]). CSG hides
-//! parts of a primitive's surface (a subtracted hole, the outside of an intersection):
-//! those samples are rejected, which keeps the estimator unbiased (the density below is
-//! the density of the proposal, visible or not, exactly as a BSDF-sampled ray that hits
-//! the same point would evaluate it for multiple importance sampling).
+//! sample only if the closest hit from the shading point toward it lands on that leaf,
+//! at that point, on its emitting (front) side
+//! ([`super::world::World::solid_light_visible`]). CSG hides parts of a primitive's
+//! surface (a subtracted hole, the outside of an intersection): those samples are
+//! rejected, which keeps the estimator unbiased (the density below is the density of the
+//! proposal, visible or not, exactly as a BSDF-sampled ray that hits the same point
+//! would evaluate it for multiple importance sampling).
 //!
 //! Strategies, by leaf primitive:
 //! * sphere under a similarity transform (rotation, uniform scale, mirror, translation),
