@@ -162,7 +162,7 @@ fn nee_and_hit_only_agree_and_nee_has_far_less_variance() {
 }
 
 #[test]
-fn sampled_emissive_box_and_cylinder_give_their_exact_irradiance() {
+fn sampled_emissive_box_cylinder_and_polyhedron_give_their_exact_irradiance() {
     // Area sampling over the whole primitive: only the bottom face or cap is visible, the
     // rest is rejected by the visibility test, so σ/mean is a few (measured); 256 px ×
     // 1024 spp put the standard error near 0.2 %, and 1 % is asserted along with 5 se.
@@ -181,6 +181,14 @@ fn sampled_emissive_box_and_cylinder_give_their_exact_irradiance() {
         (
             "translate([0, 0, 3]) cylinder(h = 2, r1 = 0.6, r2 = 0.2);",
             disk_want,
+        ),
+        // The same cube as a polyhedron (OpenSCAD's documented example), by its triangles.
+        (
+            "translate([-0.5, -0.5, 3.5]) polyhedron(points = [[0, 0, 0], [1, 0, 0], \
+             [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], \
+             faces = [[0, 1, 2, 3], [4, 5, 1, 0], [7, 6, 5, 4], [5, 6, 2, 1], [6, 7, 3, 2], \
+             [7, 4, 0, 3]]);",
+            box_want,
         ),
     ] {
         let e = measure(src, true, 1024, &PATH);
@@ -257,11 +265,20 @@ fn solid_lights_and_the_sky_keep_the_image_independent_of_threads() {
             _ => diffuse(0.5),
         },
         vec![sky],
-        Some(camera([6.0, -8.0, 5.0], [0.0, 0.0, 1.0], [0.0, 0.0, 1.0], 40.0)),
+        Some(camera(
+            [6.0, -8.0, 5.0],
+            [0.0, 0.0, 1.0],
+            [0.0, 0.0, 1.0],
+            40.0,
+        )),
     );
     let objects = ObjectTrees::split(&tree);
     let world = World::new(&tree, &objects, &sc).unwrap();
-    assert_eq!(world.solid_lights.lights.len(), 3, "sphere, cube and its hole");
+    assert_eq!(
+        world.solid_lights.lights.len(),
+        3,
+        "sphere, cube and its hole"
+    );
     let rays = CameraRays::new(sc.camera.as_ref().unwrap(), 32, 24).unwrap();
     let whitted = Whitted {
         max_depth: 4,

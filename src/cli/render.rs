@@ -173,8 +173,8 @@ pub fn run(args: &RenderArgs) -> ExitCode {
             names.dedup();
             eprintln!(
                 "note: {} emissive primitive(s) ({}) light the scene only where a path hits \
-                 them: csgkit samples emissive spheres, boxes and cylinders directly, not \
-                 polyhedra or extrusions{}",
+                 them: csgkit samples emissive spheres, boxes, cylinders and polyhedra with \
+                 convex faces directly, not extrusions or polyhedra with a non-convex face{}",
                 hit_only.len(),
                 names.join(", "),
                 if args.mode == Mode::Whitted {

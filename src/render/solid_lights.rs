@@ -14,15 +14,18 @@
 //!   nearer root (PBRT 4th ed. §6.2.4). Density `1 / (2π (1 − cos θ_max))` for directions
 //!   whose first crossing of the sphere is the hit point, 0 for the sphere's far side
 //!   (reachable only by BSDF sampling, which then gets MIS weight 1);
-//! * every other sphere, box and cylinder (cone frustum), and a sphere seen from inside or
-//!   from its surface: a point uniform in *local* surface area (box faces and cylinder
-//!   caps and side chosen by area), mapped by the leaf's affine transform. The world area
+//! * every other sphere, box, cylinder (cone frustum) and polyhedron, and a sphere seen
+//!   from inside or from its surface: a point uniform in *local* surface area (box faces,
+//!   cylinder caps and side, polyhedron fan triangles chosen by area), mapped by the
+//!   leaf's affine transform. The world area
 //!   density at a point with world unit normal `n` is `|Mᵀ n| / (A_local |det M|)`
 //!   (`M` the linear part of `world_from_local`: a local area element `dA` maps to
 //!   `|det M| |M⁻ᵀ n_local| dA`, and `|M⁻ᵀ n_local| = 1 / |Mᵀ n|`), and per solid angle
 //!   `p_A d² / |cos θ_light|`;
-//! * polyhedra and extrusions: not sampled (they light the scene when a path hits them,
-//!   MIS weight 1); [`SolidLights::hit_only`] names them so the command can say so.
+//! * polyhedra with a non-convex face (whose fan, as the tracer triangulates it, has
+//!   triangles of both orientations) and extrusions: not sampled (they light the scene
+//!   when a path hits them, MIS weight 1); [`SolidLights::hit_only`] names them so the
+//!   command can say so.
 //!
 //! Knows the lowered tree's leaves and materials; nothing of tracing (the world checks
 //! visibility) or of integrators.
@@ -60,11 +63,25 @@ pub struct SolidLight {
 }
 
 /// A primitive's surface in its local frame ([`crate::csg::lowered`] module docs).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 enum LocalSurface {
-    Sphere { r: f64 },
-    Box { size: DVec3 },
-    Cylinder { h: f64, r1: f64, r2: f64 },
+    Sphere {
+        r: f64,
+    },
+    Box {
+        size: DVec3,
+    },
+    Cylinder {
+        h: f64,
+        r1: f64,
+        r2: f64,
+    },
+    /// A polyhedron's faces, fan-triangulated as the tracer does; `cdf` is the running sum
+    /// of the triangles' areas.
+    Triangles {
+        triangles: Vec<[DVec3; 3]>,
+        cdf: Vec<f64>,
+    },
 }
 
 /// A sampled point on an emissive solid, seen from a shading point.
@@ -84,7 +101,8 @@ pub struct SolidSample {
 #[derive(Debug, Clone, Default)]
 pub struct SolidLights {
     pub lights: Vec<SolidLight>,
-    /// Emissive leaves whose primitive has no sampler (polyhedra, extrusions).
+    /// Emissive leaves whose primitive has no sampler (extrusions, polyhedra with a
+    /// non-convex face).
     pub hit_only: Vec<LeafId>,
 }
 
@@ -100,14 +118,20 @@ impl SolidLights {
             if *radiance == DVec3::ZERO {
                 continue;
             }
-            let surface = match leaf.primitive {
-                Primitive::Sphere { r } => LocalSurface::Sphere { r },
-                Primitive::Box { size } => LocalSurface::Box { size },
-                Primitive::Cylinder { h, r1, r2 } => LocalSurface::Cylinder { h, r1, r2 },
-                _ => {
-                    out.hit_only.push(LeafId(i as u32));
-                    continue;
-                }
+            let surface = match &leaf.primitive {
+                Primitive::Sphere { r } => Some(LocalSurface::Sphere { r: *r }),
+                Primitive::Box { size } => Some(LocalSurface::Box { size: *size }),
+                Primitive::Cylinder { h, r1, r2 } => Some(LocalSurface::Cylinder {
+                    h: *h,
+                    r1: *r1,
+                    r2: *r2,
+                }),
+                Primitive::Polyhedron { points, faces } => fan_triangles(points, faces),
+                _ => None,
+            };
+            let Some(surface) = surface else {
+                out.hit_only.push(LeafId(i as u32));
+                continue;
             };
             let m = leaf.world_from_local.matrix3;
             let area_scale = surface.area() * m.determinant().abs();
@@ -133,6 +157,39 @@ impl SolidLights {
     }
 }
 
+/// The faces of a polyhedron as the tracer sees them: fans from each face's first vertex.
+/// `None` (hit-only) when a fan triangle faces against its face's Newell normal (a
+/// non-convex face, whose fan covers it with signed triangles that cannot be sampled as
+/// they are) or when there is no area.
+fn fan_triangles(points: &[DVec3], faces: &[Vec<u32>]) -> Option<LocalSurface> {
+    let mut triangles = Vec::new();
+    let mut cdf = Vec::new();
+    let mut total = 0.0;
+    for f in faces {
+        let p = |k: usize| points[f[k] as usize];
+        let mut newell = DVec3::ZERO;
+        for k in 0..f.len() {
+            let (a, b) = (p(k), p((k + 1) % f.len()));
+            newell += (a - b).cross(a + b) * 0.5;
+        }
+        for k in 1..f.len().saturating_sub(1) {
+            let t = [p(0), p(k), p(k + 1)];
+            let c = (t[1] - t[0]).cross(t[2] - t[0]);
+            let area = 0.5 * c.length();
+            if !(area > 0.0) {
+                continue;
+            }
+            if c.dot(newell) <= 0.0 {
+                return None;
+            }
+            total += area;
+            triangles.push(t);
+            cdf.push(total);
+        }
+    }
+    (total > 0.0).then_some(LocalSurface::Triangles { triangles, cdf })
+}
+
 /// The scale `s` if `m = s·Q` with `Q` orthogonal (to 1e-9 relative), else `None`.
 fn similarity_scale(m: DMat3) -> Option<f64> {
     let g = m.transpose() * m;
@@ -143,10 +200,11 @@ fn similarity_scale(m: DMat3) -> Option<f64> {
 
 impl LocalSurface {
     fn area(&self) -> f64 {
-        match *self {
+        match self {
+            LocalSurface::Triangles { cdf, .. } => cdf.last().copied().unwrap_or(0.0),
             LocalSurface::Sphere { r } => 4.0 * PI * r * r,
             LocalSurface::Box { size: s } => 2.0 * (s.x * s.y + s.y * s.z + s.z * s.x),
-            LocalSurface::Cylinder { h, r1, r2 } => {
+            &LocalSurface::Cylinder { h, r1, r2 } => {
                 PI * (r1 * r1 + r2 * r2 + (r1 + r2) * slant(h, r1, r2))
             }
         }
@@ -154,12 +212,25 @@ impl LocalSurface {
 
     /// A point uniform in local area, with its unit outward normal.
     fn sample(&self, u: f64, v: f64) -> (DVec3, DVec3) {
-        match *self {
-            LocalSurface::Sphere { r } => {
+        match self {
+            LocalSurface::Triangles { triangles, cdf } => {
+                let total = cdf[cdf.len() - 1];
+                let target = u * total;
+                let i = cdf.partition_point(|&c| c <= target).min(cdf.len() - 1);
+                let lo = if i == 0 { 0.0 } else { cdf[i - 1] };
+                let w = ((target - lo) / (cdf[i] - lo)).clamp(0.0, 1.0);
+                // Uniform in the triangle (PBRT 4th ed. §6.5.4, square-root form).
+                let su = w.sqrt();
+                let (b0, b1) = (1.0 - su, v * su);
+                let [a, b, c] = triangles[i];
+                let n = (b - a).cross(c - a).normalize();
+                (a * b0 + b * b1 + c * (1.0 - b0 - b1), n)
+            }
+            &LocalSurface::Sphere { r } => {
                 let n = uniform_sphere(u, v);
                 (n * r, n)
             }
-            LocalSurface::Box { size } => {
+            &LocalSurface::Box { size } => {
                 let faces = [size.y * size.z, size.x * size.z, size.x * size.y];
                 let mut target = u * 2.0 * (faces[0] + faces[1] + faces[2]);
                 // Six faces: axis a, minus then plus side.
@@ -180,7 +251,7 @@ impl LocalSurface {
                 }
                 unreachable!("the loop returns at k = 5")
             }
-            LocalSurface::Cylinder { h, r1, r2 } => {
+            &LocalSurface::Cylinder { h, r1, r2 } => {
                 let (bottom, top) = (PI * r1 * r1, PI * r2 * r2);
                 let side = PI * (r1 + r2) * slant(h, r1, r2);
                 let mut target = u * (bottom + top + side);
@@ -320,6 +391,7 @@ mod tests {
 
     fn light(surface: LocalSurface, world_from_local: DAffine3) -> SolidLight {
         let m = world_from_local.matrix3;
+        let area_scale = surface.area() * m.determinant().abs();
         let round = match surface {
             LocalSurface::Sphere { r } => {
                 similarity_scale(m).map(|s| (world_from_local.translation, r * s))
@@ -332,9 +404,66 @@ mod tests {
             surface,
             world_from_local,
             matrix_t: m.transpose(),
-            area_scale: surface.area() * m.determinant().abs(),
+            area_scale,
             round,
         }
+    }
+
+    fn cube_points() -> Vec<DVec3> {
+        [
+            [0, 0, 0],
+            [1, 0, 0],
+            [1, 1, 0],
+            [0, 1, 0],
+            [0, 0, 1],
+            [1, 0, 1],
+            [1, 1, 1],
+            [0, 1, 1],
+        ]
+        .iter()
+        .map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64))
+        .collect()
+    }
+
+    fn cube_faces() -> Vec<Vec<u32>> {
+        let cw = [
+            [0, 1, 2, 3],
+            [4, 5, 1, 0],
+            [7, 6, 5, 4],
+            [5, 6, 2, 1],
+            [6, 7, 3, 2],
+            [7, 4, 0, 3],
+        ];
+        cw.iter()
+            .map(|f| f.iter().rev().copied().collect())
+            .collect()
+    }
+
+    #[test]
+    fn a_non_convex_face_leaves_the_polyhedron_hit_only() {
+        // An L-shaped prism: its L faces' fans from vertex 0 have a triangle of the wrong
+        // orientation, so it is not sampled.
+        let l = [
+            (0.0, 0.0),
+            (2.0, 0.0),
+            (2.0, 1.0),
+            (1.0, 1.0),
+            (1.0, 2.0),
+            (0.0, 2.0),
+        ];
+        let mut points: Vec<DVec3> = l.iter().map(|&(x, y)| DVec3::new(x, y, 0.0)).collect();
+        points.extend(l.iter().map(|&(x, y)| DVec3::new(x, y, 1.0)));
+        // Start the bottom's fan at the reflex corner's neighbour (index 2): the fan from
+        // there wraps around the reflex vertex 3 the wrong way.
+        let bottom: Vec<u32> = vec![2, 1, 0, 5, 4, 3];
+        let top: Vec<u32> = vec![8, 9, 10, 11, 6, 7];
+        let mut faces = vec![bottom, top];
+        for k in 0..6u32 {
+            let j = (k + 1) % 6;
+            faces.push(vec![k, j, j + 6, k + 6]);
+        }
+        assert!(fan_triangles(&points, &faces).is_none());
+        assert!(fan_triangles(&cube_points(), &cube_faces()).is_some());
     }
 
     /// The area density integrates to one over the world surface: E[1 / p_A] over the
@@ -365,23 +494,32 @@ mod tests {
                     2.0 * PI * (1.0 + 3.0 / e * e.asin())
                 },
             ),
+            // OpenSCAD's unit cube as a polyhedron (faces clockwise from outside, reversed
+            // as lowering does), stretched like the box.
+            (
+                fan_triangles(&cube_points(), &cube_faces()).unwrap(),
+                stretch,
+                17.0,
+            ),
         ];
         for (surface, xf, area) in cases {
-            let l = light(surface, xf);
-            let n = 1000;
+            let l = light(surface.clone(), xf);
+            let (nu, nv) = (4000, 250);
             let mut sum = 0.0;
-            for i in 0..n {
-                for j in 0..n {
-                    let (u, v) = ((i as f64 + 0.5) / n as f64, (j as f64 + 0.5) / n as f64);
+            for i in 0..nu {
+                for j in 0..nv {
+                    let (u, v) = ((i as f64 + 0.5) / nu as f64, (j as f64 + 0.5) / nv as f64);
                     let (_, nl) = surface.sample(u, v);
                     let nw = l.matrix_t.inverse().mul_vec3(nl).normalize();
                     sum += 1.0 / l.area_pdf(nw);
                 }
             }
-            let est = sum / (n * n) as f64;
-            // Stratified midpoints of a smooth integrand: far below 0.1 %.
+            let est = sum / (nu * nv) as f64;
+            // Stratified midpoints: 1/p_A is smooth within a face, so the error comes from
+            // the u-strata that a jump between faces cuts, each off by at most
+            // max(1/p_A)/nu: for the stretched box, 5 jumps × 36/nu = 0.26 % of 17.
             assert!(
-                (est - area).abs() < 1e-3 * area,
+                (est - area).abs() < 3e-3 * area,
                 "{surface:?}: {est} vs {area}"
             );
         }
