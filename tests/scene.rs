@@ -399,7 +399,10 @@ fn a_bad_light_type_names_the_valid_ones() {
     assert_eq!(at, "2:9");
     assert_eq!(
         help.as_deref(),
-        Some("the light types are \"point\", \"spot\", \"rectangle\", \"disk\" or \"sphere\"")
+        Some(
+            "the light types are \"point\", \"spot\", \"rectangle\", \"disk\", \"sphere\" or \
+             \"environment\""
+        )
     );
 }
 
