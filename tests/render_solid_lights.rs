@@ -163,9 +163,11 @@ fn nee_and_hit_only_agree_and_nee_has_far_less_variance() {
 
 #[test]
 fn sampled_emissive_box_cylinder_and_polyhedron_give_their_exact_irradiance() {
-    // Area sampling over the whole primitive: only the bottom face or cap is visible, the
-    // rest is rejected by the visibility test, so σ/mean is a few (measured); 256 px ×
-    // 1024 spp put the standard error near 0.2 %, and 1 % is asserted along with 5 se.
+    // Area sampling over the faces that can face the floor point: for the box and the
+    // polyhedron only the bottom face (nothing to reject, σ/mean ≈ 1 %), for the cylinder
+    // its bottom cap and its curved side (rejected by the visibility test, σ/mean ≈ 2).
+    // 256 px × 1024 spp put the standard errors near 0.003 % and 0.4 %; 1 % is asserted
+    // along with 5 se.
     let x: f64 = 0.5 / 3.5;
     let s1 = (1.0 + x * x).sqrt();
     let box_want = RHO * 4.0 * L * x / s1 * (x / s1).atan() / PI;
@@ -209,10 +211,15 @@ fn sampled_emissive_box_cylinder_and_polyhedron_give_their_exact_irradiance() {
 #[test]
 fn partly_hidden_and_stretched_emitters_stay_unbiased() {
     // A sphere with a hole drilled through it (its samples inside the hole are rejected;
-    // the hole's walls are an emissive subtracted cylinder, seen from inside), and an
-    // ellipsoid (a sphere under a non-uniform scale: area sampling through the Jacobian).
-    // NEE and hit-only must agree within 4 combined standard errors (256 px × 2048 spp).
+    // the hole's walls are an emissive subtracted cylinder, seen from inside), a box with
+    // a cavity open toward the floor (the cavity's walls and ceiling are faces of a
+    // subtracted box: sampled only if the subtracted side is handled right, else MIS
+    // would undercount them), and an ellipsoid (a sphere under a non-uniform scale: area
+    // sampling through the Jacobian). NEE and hit-only must agree within 4 combined
+    // standard errors (256 px × 2048 spp).
     for src in [
+        "translate([0, 0, 4]) difference() { cube([2, 2, 1], center = true); \
+         translate([0, 0, -0.3]) cube([1.2, 1.2, 1], center = true); }",
         "translate([0, 0, 4]) rotate([20, 0, 0]) difference() { sphere(0.8); \
          cylinder(h = 3, r = 0.35, center = true); }",
         "translate([0, 0, 4]) scale([1.5, 0.5, 0.7]) sphere(0.8);",

@@ -17,7 +17,11 @@
 //! * every other sphere, box, cylinder (cone frustum) and polyhedron, and a sphere seen
 //!   from inside or from its surface: a point uniform in *local* surface area (box faces,
 //!   cylinder caps and side, polyhedron fan triangles chosen by area), mapped by the
-//!   leaf's affine transform. The world area
+//!   leaf's affine transform. Flat parts that cannot emit toward the shading point are
+//!   left out (culled): a face emits toward the side its solid normal points to, which
+//!   is the primitive's outward side, or the inward one for a leaf subtracted an odd
+//!   number of times; the density below is then over the remaining parts' area, a
+//!   function of the shading point that [`SolidLight::pdf`] recomputes. The world area
 //!   density at a point with world unit normal `n` is `|Mᵀ n| / (A_local |det M|)`
 //!   (`M` the linear part of `world_from_local`: a local area element `dA` maps to
 //!   `|det M| |M⁻ᵀ n_local| dA`, and `|M⁻ᵀ n_local| = 1 / |Mᵀ n|`), and per solid angle
@@ -36,7 +40,7 @@
 use glam::{DAffine3, DMat3, DVec3};
 use std::f64::consts::PI;
 
-use crate::csg::lowered::{LeafId, LoweredTree, Primitive};
+use crate::csg::lowered::{LKind, LeafId, LoweredTree, NodeId, Primitive};
 use crate::scene::Material;
 
 use super::optics::{Frame, concentric_disk, uniform_cone, uniform_sphere};
@@ -54,10 +58,14 @@ pub struct SolidLight {
     pub radiance: DVec3,
     surface: LocalSurface,
     world_from_local: DAffine3,
+    local_from_world: DAffine3,
     /// `Mᵀ` for the area density.
     matrix_t: DMat3,
-    /// `A_local · |det M|`.
-    area_scale: f64,
+    /// `|det M|`.
+    abs_det: f64,
+    /// +1, or −1 for a subtracted leaf (odd number of differences' subtracted sides above
+    /// it), whose solid's outward normal is the primitive's inward one.
+    sign: f64,
     /// Centre and radius when the leaf is a sphere under a similarity transform.
     round: Option<(DVec3, f64)>,
 }
@@ -111,6 +119,10 @@ impl SolidLights {
     /// radiance.
     pub fn build(tree: &LoweredTree, materials: &[Material]) -> SolidLights {
         let mut out = SolidLights::default();
+        let mut subtracted = vec![false; tree.leaves.len()];
+        if let Some(root) = tree.solid_root() {
+            mark_subtracted(tree, root, false, &mut subtracted);
+        }
         for (i, (leaf, m)) in tree.leaves.iter().zip(materials).enumerate() {
             let Material::Emissive { radiance, .. } = m else {
                 continue;
@@ -134,8 +146,9 @@ impl SolidLights {
                 continue;
             };
             let m = leaf.world_from_local.matrix3;
-            let area_scale = surface.area() * m.determinant().abs();
-            if !(area_scale > 0.0 && area_scale.is_finite()) {
+            let abs_det = m.determinant().abs();
+            let area = surface.eligible_area(DVec3::ZERO, 0.0) * abs_det;
+            if !(area > 0.0 && area.is_finite()) {
                 continue;
             }
             let round = match surface {
@@ -148,12 +161,31 @@ impl SolidLights {
                 radiance: *radiance,
                 surface,
                 world_from_local: leaf.world_from_local,
+                local_from_world: leaf.local_from_world,
                 matrix_t: m.transpose(),
-                area_scale,
+                abs_det,
+                sign: if subtracted[i] { -1.0 } else { 1.0 },
                 round,
             });
         }
         out
+    }
+}
+
+/// Marks the leaves under `id` that an odd number of differences subtract.
+fn mark_subtracted(tree: &LoweredTree, id: NodeId, odd: bool, out: &mut [bool]) {
+    match &tree.node(id).kind {
+        LKind::Leaf(l) => out[l.0 as usize] = odd,
+        LKind::Difference(c) => {
+            for (k, &child) in c.iter().enumerate() {
+                mark_subtracted(tree, child, odd ^ (k > 0), out);
+            }
+        }
+        LKind::Union(c) | LKind::Intersection(c) => {
+            for &child in c {
+                mark_subtracted(tree, child, odd, out);
+            }
+        }
     }
 }
 
@@ -198,75 +230,136 @@ fn similarity_scale(m: DMat3) -> Option<f64> {
     (s2 > 0.0 && off.iter().all(|x| x.abs() <= 1e-9 * s2)).then(|| s2.sqrt())
 }
 
+/// Polyhedra with more triangles than this are sampled over all of them: culling costs a
+/// pass over the triangles per sample.
+const MAX_CULLED_TRIANGLES: usize = 64;
+
 impl LocalSurface {
-    fn area(&self) -> f64 {
+    fn part_count(&self) -> usize {
         match self {
-            LocalSurface::Triangles { cdf, .. } => cdf.last().copied().unwrap_or(0.0),
-            LocalSurface::Sphere { r } => 4.0 * PI * r * r,
-            LocalSurface::Box { size: s } => 2.0 * (s.x * s.y + s.y * s.z + s.z * s.x),
-            &LocalSurface::Cylinder { h, r1, r2 } => {
-                PI * (r1 * r1 + r2 * r2 + (r1 + r2) * slant(h, r1, r2))
+            LocalSurface::Sphere { .. } => 1,
+            LocalSurface::Box { .. } => 6,
+            LocalSurface::Cylinder { .. } => 3,
+            LocalSurface::Triangles { triangles, .. } => triangles.len(),
+        }
+    }
+
+    /// The area of part `k` (box faces −x, +x, −y …; cylinder bottom, top, side; the
+    /// triangles), and its plane (unit outward normal `n`, offset `n·x` on it) if flat.
+    fn part(&self, k: usize) -> (f64, Option<(DVec3, f64)>) {
+        match self {
+            &LocalSurface::Sphere { r } => (4.0 * PI * r * r, None),
+            &LocalSurface::Box { size } => {
+                let (a, sign) = (k / 2, if k.is_multiple_of(2) { -1.0 } else { 1.0 });
+                let mut n = DVec3::ZERO;
+                n[a] = sign;
+                (
+                    size[(a + 1) % 3] * size[(a + 2) % 3],
+                    Some((n, 0.5 * size[a])),
+                )
+            }
+            &LocalSurface::Cylinder { h, r1, r2 } => match k {
+                0 => (PI * r1 * r1, Some((-DVec3::Z, 0.0))),
+                1 => (PI * r2 * r2, Some((DVec3::Z, h))),
+                _ => (PI * (r1 + r2) * slant(h, r1, r2), None),
+            },
+            LocalSurface::Triangles { triangles, cdf } => {
+                let lo = if k == 0 { 0.0 } else { cdf[k - 1] };
+                let [a, b, c] = triangles[k];
+                let n = (b - a).cross(c - a).normalize();
+                (cdf[k] - lo, Some((n, n.dot(a))))
             }
         }
     }
 
-    /// A point uniform in local area, with its unit outward normal.
-    fn sample(&self, u: f64, v: f64) -> (DVec3, DVec3) {
-        match self {
-            LocalSurface::Triangles { triangles, cdf } => {
-                let total = cdf[cdf.len() - 1];
-                let target = u * total;
-                let i = cdf.partition_point(|&c| c <= target).min(cdf.len() - 1);
-                let lo = if i == 0 { 0.0 } else { cdf[i - 1] };
-                let w = ((target - lo) / (cdf[i] - lo)).clamp(0.0, 1.0);
-                // Uniform in the triangle (PBRT 4th ed. §6.5.4, square-root form).
-                let su = w.sqrt();
-                let (b0, b1) = (1.0 - su, v * su);
-                let [a, b, c] = triangles[i];
-                let n = (b - a).cross(c - a).normalize();
-                (a * b0 + b * b1 + c * (1.0 - b0 - b1), n)
+    /// Culling is off for `sign` 0 and for large polyhedra.
+    fn culls(&self, sign: f64) -> bool {
+        sign != 0.0
+            && !matches!(self, LocalSurface::Triangles { triangles, .. }
+                if triangles.len() > MAX_CULLED_TRIANGLES)
+    }
+
+    /// Can part `k` be seen from its emitting side from the local point `p`? A flat part
+    /// only from the side its solid normal (`sign` times the primitive's) points to.
+    fn eligible(&self, k: usize, p: DVec3, sign: f64) -> bool {
+        match self.part(k).1 {
+            Some((n, offset)) if self.culls(sign) => sign * (n.dot(p) - offset) > 0.0,
+            _ => true,
+        }
+    }
+
+    /// The local area of the parts eligible from `p`.
+    fn eligible_area(&self, p: DVec3, sign: f64) -> f64 {
+        if let LocalSurface::Triangles { cdf, .. } = self
+            && !self.culls(sign)
+        {
+            return cdf[cdf.len() - 1];
+        }
+        (0..self.part_count())
+            .filter(|&k| self.eligible(k, p, sign))
+            .map(|k| self.part(k).0)
+            .sum()
+    }
+
+    /// A point uniform in the local area of the parts eligible from `p`, with its unit
+    /// outward normal; `None` if none is.
+    fn sample(&self, u: f64, v: f64, p: DVec3, sign: f64) -> Option<(DVec3, DVec3)> {
+        let total = self.eligible_area(p, sign);
+        if !(total > 0.0) {
+            return None;
+        }
+        let mut target = u * total;
+        if let LocalSurface::Triangles { cdf, .. } = self
+            && !self.culls(sign)
+        {
+            let k = cdf.partition_point(|&c| c <= target).min(cdf.len() - 1);
+            let lo = if k == 0 { 0.0 } else { cdf[k - 1] };
+            return Some(self.sample_part(k, (target - lo) / (cdf[k] - lo), v));
+        }
+        let mut last = None;
+        for k in 0..self.part_count() {
+            if !self.eligible(k, p, sign) {
+                continue;
             }
+            let a = self.part(k).0;
+            if target < a {
+                return Some(self.sample_part(k, target / a, v));
+            }
+            target -= a;
+            last = Some(k);
+        }
+        last.map(|k| self.sample_part(k, 1.0, v))
+    }
+
+    /// A point of part `k` uniform in its area, `(w, v)` in [0, 1]².
+    fn sample_part(&self, k: usize, w: f64, v: f64) -> (DVec3, DVec3) {
+        let w = w.clamp(0.0, 1.0);
+        match self {
             &LocalSurface::Sphere { r } => {
-                let n = uniform_sphere(u, v);
+                let n = uniform_sphere(w, v);
                 (n * r, n)
             }
             &LocalSurface::Box { size } => {
-                let faces = [size.y * size.z, size.x * size.z, size.x * size.y];
-                let mut target = u * 2.0 * (faces[0] + faces[1] + faces[2]);
-                // Six faces: axis a, minus then plus side.
-                for k in 0..6 {
-                    let (a, sign) = (k / 2, if k % 2 == 0 { -1.0 } else { 1.0 });
-                    if target < faces[a] || k == 5 {
-                        let w = (target / faces[a]).clamp(0.0, 1.0);
-                        let (b, c) = ((a + 1) % 3, (a + 2) % 3);
-                        let mut p = DVec3::ZERO;
-                        p[a] = sign * 0.5 * size[a];
-                        p[b] = (w - 0.5) * size[b];
-                        p[c] = (v - 0.5) * size[c];
-                        let mut n = DVec3::ZERO;
-                        n[a] = sign;
-                        return (p, n);
-                    }
-                    target -= faces[a];
-                }
-                unreachable!("the loop returns at k = 5")
+                let (a, sign) = (k / 2, if k.is_multiple_of(2) { -1.0 } else { 1.0 });
+                let (b, c) = ((a + 1) % 3, (a + 2) % 3);
+                let mut p = DVec3::ZERO;
+                p[a] = sign * 0.5 * size[a];
+                p[b] = (w - 0.5) * size[b];
+                p[c] = (v - 0.5) * size[c];
+                let mut n = DVec3::ZERO;
+                n[a] = sign;
+                (p, n)
             }
             &LocalSurface::Cylinder { h, r1, r2 } => {
-                let (bottom, top) = (PI * r1 * r1, PI * r2 * r2);
-                let side = PI * (r1 + r2) * slant(h, r1, r2);
-                let mut target = u * (bottom + top + side);
-                if target < bottom || target < bottom + top {
-                    let (r, z, nz, a) = if target < bottom {
-                        (r1, 0.0, -1.0, bottom)
+                if k < 2 {
+                    let (r, z, nz) = if k == 0 {
+                        (r1, 0.0, -1.0)
                     } else {
-                        target -= bottom;
-                        (r2, h, 1.0, top)
+                        (r2, h, 1.0)
                     };
-                    let (dx, dy) = concentric_disk((target / a).clamp(0.0, 1.0), v);
+                    let (dx, dy) = concentric_disk(w, v);
                     return (DVec3::new(dx * r, dy * r, z), DVec3::new(0.0, 0.0, nz));
                 }
-                target -= bottom + top;
-                let w = (target / side).clamp(0.0, 1.0);
                 // Height fraction t with density ∝ r(t) = r1 + (r2 − r1) t: solve
                 // (r2 − r1)/2 t² + r1 t = w (r1 + r2)/2 in the cancellation-free form.
                 let c = w * 0.5 * (r1 + r2);
@@ -282,6 +375,14 @@ impl LocalSurface {
                 let (c, s) = (phi.cos(), phi.sin());
                 let n = DVec3::new(c * h, s * h, r1 - r2).normalize();
                 (DVec3::new(c * r, s * r, t * h), n)
+            }
+            LocalSurface::Triangles { triangles, .. } => {
+                // Uniform in the triangle (PBRT 4th ed. §6.5.4, square-root form).
+                let su = w.sqrt();
+                let (b0, b1) = (1.0 - su, v * su);
+                let [a, b, c] = triangles[k];
+                let n = (b - a).cross(c - a).normalize();
+                (a * b0 + b * b1 + c * (1.0 - b0 - b1), n)
             }
         }
     }
@@ -302,9 +403,10 @@ impl SolidLight {
         })
     }
 
-    /// World area density at a surface point with world unit normal `n`.
-    fn area_pdf(&self, n: DVec3) -> f64 {
-        (self.matrix_t * n).length() / self.area_scale
+    /// World area density at a surface point with world unit normal `n`, when the parts
+    /// eligible from the shading point have local area `area`.
+    fn area_pdf(&self, n: DVec3, area: f64) -> f64 {
+        (self.matrix_t * n).length() / (area * self.abs_det)
     }
 
     /// Samples a point of the surface as seen from `p`, `(u, v)` in [0, 1)²; `None` when
@@ -326,7 +428,9 @@ impl SolidLight {
                 pdf: 1.0 / (2.0 * PI * (1.0 - cos_max)),
             });
         }
-        let (pl, nl) = self.surface.sample(u, v);
+        let p_local = self.local_from_world.transform_point3(p);
+        let (pl, nl) = self.surface.sample(u, v, p_local, self.sign)?;
+        let area = self.surface.eligible_area(p_local, self.sign);
         let point = self.world_from_local.transform_point3(pl);
         // World normal: M⁻ᵀ n_local, normalised.
         let normal = self.matrix_t.inverse().mul_vec3(nl).normalize();
@@ -341,7 +445,7 @@ impl SolidLight {
         if !(cos_l > 0.0) {
             return None;
         }
-        let pdf = self.area_pdf(normal) * d2 / cos_l;
+        let pdf = self.area_pdf(normal, area) * d2 / cos_l;
         pdf.is_finite().then_some(SolidSample {
             wi,
             distance,
@@ -364,10 +468,13 @@ impl SolidLight {
             };
         }
         let cos_l = normal.dot(wi).abs();
-        if !(cos_l > 0.0) {
+        let area = self
+            .surface
+            .eligible_area(self.local_from_world.transform_point3(p), self.sign);
+        if !(cos_l > 0.0 && area > 0.0) {
             return 0.0;
         }
-        self.area_pdf(normal) * (point - p).length_squared() / cos_l
+        self.area_pdf(normal, area) * (point - p).length_squared() / cos_l
     }
 }
 
@@ -391,7 +498,6 @@ mod tests {
 
     fn light(surface: LocalSurface, world_from_local: DAffine3) -> SolidLight {
         let m = world_from_local.matrix3;
-        let area_scale = surface.area() * m.determinant().abs();
         let round = match surface {
             LocalSurface::Sphere { r } => {
                 similarity_scale(m).map(|s| (world_from_local.translation, r * s))
@@ -403,8 +509,10 @@ mod tests {
             radiance: DVec3::ONE,
             surface,
             world_from_local,
+            local_from_world: world_from_local.inverse(),
             matrix_t: m.transpose(),
-            area_scale,
+            abs_det: m.determinant().abs(),
+            sign: 1.0,
             round,
         }
     }
@@ -509,9 +617,10 @@ mod tests {
             for i in 0..nu {
                 for j in 0..nv {
                     let (u, v) = ((i as f64 + 0.5) / nu as f64, (j as f64 + 0.5) / nv as f64);
-                    let (_, nl) = surface.sample(u, v);
+                    // Without culling (sign 0): every part, the whole area.
+                    let (_, nl) = surface.sample(u, v, DVec3::ZERO, 0.0).unwrap();
                     let nw = l.matrix_t.inverse().mul_vec3(nl).normalize();
-                    sum += 1.0 / l.area_pdf(nw);
+                    sum += 1.0 / l.area_pdf(nw, surface.eligible_area(DVec3::ZERO, 0.0));
                 }
             }
             let est = sum / (nu * nv) as f64;
