@@ -205,15 +205,23 @@ pub fn validate(mesh: &IndexedMesh) -> MeshReport {
         DVec3::ZERO
     };
     let mut six_volume = 0.0;
-    let mut degenerate = vec![false; tris.len()];
+    // The exact degeneracy tests in parallel; the sums in triangle order (same bits).
+    let degenerate: Vec<bool> = tris
+        .par_iter()
+        .map(|t| {
+            t.is_some_and(|t| {
+                let [a, b, c] = corners(&t);
+                is_degenerate(&t, &[a, b, c], (b - a).cross(c - a), min_height)
+            })
+        })
+        .collect();
     for (i, t) in tris.iter().enumerate() {
         let Some(t) = t else { continue };
         let [a, b, c] = corners(t);
         let cross = (b - a).cross(c - a);
         report.area += 0.5 * cross.length();
         six_volume += (a - origin).dot((b - origin).cross(c - origin));
-        if is_degenerate(t, &[a, b, c], cross, min_height) {
-            degenerate[i] = true;
+        if degenerate[i] {
             report.degenerate_triangles.push(TriangleIssue {
                 triangle: i,
                 at: ((a + b + c) / 3.0).to_array(),
@@ -223,7 +231,19 @@ pub fn validate(mesh: &IndexedMesh) -> MeshReport {
 
     report.volume = six_volume / 6.0;
 
-    let topo = Topology::build(&tris);
+    let all_corners: Vec<[[f64; 3]; 3]> = tris
+        .iter()
+        .enumerate()
+        .map(|(i, t)| match t {
+            Some(t) if !degenerate[i] => corners(t).map(|p| p.to_array()),
+            _ => [[f64::NAN; 3]; 3],
+        })
+        .collect();
+    // The topology (mostly sorting, one thread) alongside the pair tests (all threads).
+    let (topo, (pairs, truncated)) = rayon::join(
+        || Topology::build(&tris),
+        || self_intersections(&tris, &degenerate, &all_corners),
+    );
     report.vertices = topo.vertex_count;
     for e in &topo.edges {
         let issue = || EdgeIssue {
@@ -246,16 +266,6 @@ pub fn validate(mesh: &IndexedMesh) -> MeshReport {
         });
     }
     report.shells = topo.shells.len();
-
-    let all_corners: Vec<[[f64; 3]; 3]> = tris
-        .iter()
-        .enumerate()
-        .map(|(i, t)| match t {
-            Some(t) if !degenerate[i] => corners(t).map(|p| p.to_array()),
-            _ => [[f64::NAN; 3]; 3],
-        })
-        .collect();
-    let (pairs, truncated) = self_intersections(&tris, &degenerate, &all_corners);
     report.self_intersections = pairs;
     report.self_intersections_truncated = truncated;
 
@@ -269,17 +279,23 @@ pub fn validate(mesh: &IndexedMesh) -> MeshReport {
     report
 }
 
-/// Maps every index to the first index with the same exact position (`-0 = +0`).
+/// Maps every index to the first index with the same exact position (`-0 = +0`): indices
+/// sorted by (position bits, index) in parallel, each run of equal positions mapped to its
+/// first (a hash map of ten million positions was one thread's work).
 fn weld_by_position(positions: &[[f64; 3]]) -> Vec<u32> {
-    let mut first: HashMap<[u64; 3], u32> = HashMap::with_capacity(positions.len());
-    positions
-        .iter()
+    let mut keyed: Vec<([u64; 3], u32)> = positions
+        .par_iter()
         .enumerate()
-        .map(|(i, p)| {
-            let key = p.map(|c| (c + 0.0).to_bits());
-            *first.entry(key).or_insert(i as u32)
-        })
-        .collect()
+        .map(|(i, p)| (p.map(|c| (c + 0.0).to_bits()), i as u32))
+        .collect();
+    keyed.par_sort_unstable();
+    let mut weld = vec![0u32; positions.len()];
+    for run in keyed.chunk_by(|a, b| a.0 == b.0) {
+        for &(_, i) in run {
+            weld[i as usize] = run[0].1;
+        }
+    }
+    weld
 }
 
 fn first_finite_corner(mesh: &IndexedMesh, t: &[u32; 3]) -> [f64; 3] {
@@ -390,7 +406,7 @@ impl Topology {
                 }
             }
         }
-        sides.sort_unstable();
+        sides.par_sort_unstable();
         let corner = |tri: u32, k: u8| tri * 3 + k as u32;
         let mut shells_uf = UnionFind::new(tris.len());
         let mut fans_uf = UnionFind::new(tris.len() * 3);
@@ -447,7 +463,7 @@ impl Topology {
                 vertex_fans.push((t[k as usize], fans_uf.find(corner(i as u32, k))));
             }
         }
-        vertex_fans.sort_unstable();
+        vertex_fans.par_sort_unstable();
         vertex_fans.dedup();
         let mut pinched_vertices = Vec::new();
         let mut vertex_count = 0;
@@ -493,7 +509,7 @@ impl Topology {
             shells[s].triangles.push(i);
             verts.extend(t.iter().map(|&v| (s, v)));
         }
-        verts.sort_unstable();
+        verts.par_sort_unstable();
         verts.dedup();
         for &(s, _) in &verts {
             shells[s].vertices += 1;
