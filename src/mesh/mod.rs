@@ -379,9 +379,11 @@ fn assemble(
         start = end;
     }
     let positions: Vec<DVec3> = placed.into_iter().map(|p| p.0).collect();
+    clock.lap("vertices");
     // The field pruned to boxes around the vertices: the same values as the whole field
     // there, at the cost of the few leaves that matter (local_field's docs).
     let local = LocalField::new(field, &positions, grid.h);
+    clock.lap("local field");
     let index = |key: u64| -> u32 {
         seeds
             .binary_search_by_key(&key, |s| s.0)
@@ -398,7 +400,7 @@ fn assemble(
         })
         .collect();
     let mesh = build_mesh(&positions, &tris, tree);
-    clock.lap("refine");
+    clock.lap("triangles");
     let measure = |mesh: &IndexedMesh| {
         let p: Vec<DVec3> = mesh
             .positions
