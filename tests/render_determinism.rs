@@ -7,7 +7,7 @@ use csgkit::io::image::png_bytes;
 use csgkit::render::integrator::Integrator;
 use csgkit::render::integrator::path::PathTracer;
 use csgkit::render::integrator::whitted::Whitted;
-use csgkit::render::{Budget, CameraRays, ObjectTrees, World, render};
+use csgkit::render::{CameraRays, ObjectTrees, World};
 use csgkit::scene::{Emission, Light, LightShape, Material};
 use glam::DVec3;
 use render_common::*;
@@ -43,24 +43,7 @@ fn image(threads: usize, integrator: &dyn Integrator, seed: u64) -> (Vec<f32>, V
     let world = World::new(&tree, &objects, &sc).unwrap();
     let cam = camera([0.0, -18.0, 9.0], [0.0, 0.0, 1.5], [0.0, 0.0, 1.0], 40.0);
     let rays = CameraRays::new(&cam, 40, 30).unwrap();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap();
-    let out = pool.install(|| {
-        render(
-            &world,
-            &rays,
-            integrator,
-            &Budget {
-                spp: 6,
-                time_limit: None,
-                seed,
-            },
-            &|_, _| {},
-        )
-    });
-    let rgb = out.film.to_rgb_f32();
+    let rgb = render_on_threads(threads, &world, &rays, integrator, 6, seed);
     let png = png_bytes(40, 30, &rgb).unwrap();
     (rgb, png)
 }

@@ -292,25 +292,8 @@ fn solid_lights_and_the_sky_keep_the_image_independent_of_threads() {
         light_samples: 2,
     };
     let image = |threads: usize, integrator: &dyn Integrator, seed: u64| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        let out = pool.install(|| {
-            render(
-                &world,
-                &rays,
-                integrator,
-                &Budget {
-                    spp: 4,
-                    time_limit: None,
-                    seed,
-                },
-                &|_, _| {},
-            )
-        });
-        let bits: Vec<u32> = out.film.to_rgb_f32().iter().map(|x| x.to_bits()).collect();
-        bits
+        let rgb = render_on_threads(threads, &world, &rays, integrator, 4, seed);
+        rgb.iter().map(|x| x.to_bits()).collect::<Vec<u32>>()
     };
     for integrator in [&PATH as &dyn Integrator, &whitted] {
         let a = image(1, integrator, 5);

@@ -3,6 +3,8 @@
 #![allow(dead_code)]
 
 use csgkit::csg::lowered::LoweredTree;
+use csgkit::render::integrator::Integrator;
+use csgkit::render::{Budget, CameraRays, World, render};
 use csgkit::scene::{Camera, Light, Material, Scene};
 use glam::DVec3;
 
@@ -51,4 +53,27 @@ pub fn camera(eye: [f64; 3], center: [f64; 3], up: [f64; 3], fov: f64) -> Camera
         aperture: 0.0,
         focus_distance: None,
     }
+}
+
+/// Renders `spp` samples per pixel with `seed` on a pool of `threads` threads; the film as
+/// linear RGB (for the tests that the bytes do not depend on the thread count).
+pub fn render_on_threads(
+    threads: usize,
+    world: &World<'_>,
+    rays: &CameraRays,
+    integrator: &dyn Integrator,
+    spp: u32,
+    seed: u64,
+) -> Vec<f32> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let budget = Budget {
+        spp,
+        time_limit: None,
+        seed,
+    };
+    let out = pool.install(|| render(world, rays, integrator, &budget, &|_, _| {}));
+    out.film.to_rgb_f32()
 }
