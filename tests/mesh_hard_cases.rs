@@ -98,10 +98,12 @@ fn extreme_scales_behave_the_same() {
         format!("scale({s}) difference() {{ cube(1); translate([0.5,0.5,0.5]) sphere(0.4); }}")
     };
     // The grid mesh is the same at every scale, bit for bit in its counts. Simplification
-    // (on by default) decides with scale-free thresholds, but its counts still differ: at
-    // scale 1e-4 by 4 triangles of 2934, at 1e5 by 7% (3138), a scale-dependent decision
-    // not yet found (known issue). Until then: counts within 10%, and volume and deviation
-    // within what both meshes' budgets allow.
+    // (on by default) decides with scale-free thresholds, but greedy edge collapse follows
+    // near-ties of its costs, and scaling by a number that is not a power of two rounds
+    // them differently: at 1e-4 the counts differ by 34 of 2,932, at 1e5 by 7 % (3,136).
+    // At powers of two every rounding scales exactly and so does the mesh
+    // (`simplification_is_exact_under_power_of_two_scales`). Here: counts within 10 %, and
+    // volume and deviation within what both meshes' budgets allow.
     let grid = |text: &str, h: f64| {
         mesh_solid(
             &lowered(text),
@@ -152,6 +154,41 @@ fn extreme_scales_behave_the_same() {
                 assert!((dev - d_unit).abs() <= 1e-6 * dev, "scale {s}: {dev}");
             }
         }
+    }
+}
+
+/// Scaling by 2^k changes no rounding (no overflow or underflow here), so a mesher whose
+/// thresholds are all relative to the cell size gives the same mesh, every coordinate times
+/// 2^k exactly. An absolute constant anywhere in sampling, refinement or simplification
+/// would break this.
+#[test]
+fn simplification_is_exact_under_power_of_two_scales() {
+    let model = |s: f64| {
+        format!("scale({s:e}) difference() {{ cube(1); translate([0.5,0.5,0.5]) sphere(0.4); }}")
+    };
+    let unit = mesh(&model(1.0), 0.02);
+    for k in [17, -14] {
+        let s = 2f64.powi(k);
+        let out = mesh(&model(s), 0.02 * s);
+        assert_eq!(
+            out.mesh.triangles, unit.mesh.triangles,
+            "2^{k}: other triangles"
+        );
+        let scaled: Vec<[f64; 3]> = unit
+            .mesh
+            .positions
+            .iter()
+            .map(|p| p.map(|c| c * s))
+            .collect();
+        assert_eq!(
+            out.mesh.positions, scaled,
+            "2^{k}: positions not scaled exactly"
+        );
+        assert_eq!(
+            out.deviation.unwrap().max,
+            unit.deviation.unwrap().max * s,
+            "2^{k}"
+        );
     }
 }
 
