@@ -301,3 +301,47 @@ fn solid_lights_and_the_sky_keep_the_image_independent_of_threads() {
         assert_ne!(a, image(2, integrator, 6), "{}", integrator.name());
     }
 }
+
+/// Two emissive spheres whose powers differ 9× (radii 0.5 and 1.5): next-event estimation
+/// chooses them in proportion to power (`light_choice`) and the image is still exact:
+/// E = Σ π L (r/d)² cos θ over spheres fully above the horizon.
+#[test]
+fn lights_are_chosen_by_power_and_the_estimate_stays_exact() {
+    let two = "translate([0, 0, 4]) sphere(0.5); translate([3, 0, 4]) sphere(1.5);";
+    let tree = lowered(&format!(
+        "translate([0, 0, -0.5]) cube([40, 40, 1], center = true);\n{two}"
+    ));
+    let sc = scene(
+        &tree,
+        |leaf| {
+            if leaf == 0 {
+                diffuse(RHO)
+            } else {
+                Material::Emissive {
+                    radiance: DVec3::splat(L),
+                    albedo: DVec3::ZERO,
+                }
+            }
+        },
+        vec![],
+        None,
+    );
+    let objects = ObjectTrees::split(&tree);
+    let world = World::new(&tree, &objects, &sc).unwrap();
+    let choice = &world.light_choice;
+    assert_eq!(choice.len(), 2);
+    let ratio = choice.probability(1) / choice.probability(0);
+    assert!(
+        (ratio - 9.0).abs() < 1e-9,
+        "probabilities {ratio}:1, want 9:1 (area ratio)"
+    );
+    let want = RHO * (PI * L * ((0.5f64 / 4.0).powi(2) + (1.5f64 / 5.0).powi(2) * 0.8)) / PI;
+    let e = measure(two, true, 256, &PATH);
+    eprintln!("two spheres: {} vs {want} (se {})", e.mean, e.se);
+    assert!(
+        (e.mean - want).abs() < 5.0 * e.se + 1e-4 * want,
+        "{} vs {want}",
+        e.mean
+    );
+    assert!((e.mean - want).abs() < 0.01 * want);
+}

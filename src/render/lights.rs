@@ -380,7 +380,8 @@ impl Emitter {
         }
     }
 
-    /// Total emitted power (sum over channels), for reporting.
+    /// Total emitted power (sum over channels), for reporting and for choosing lights in
+    /// proportion to it ([`super::light_choice`]).
     pub fn power(&self) -> f64 {
         let sum = |c: DVec3| c.x + c.y + c.z;
         match self {

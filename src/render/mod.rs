@@ -25,6 +25,7 @@ pub mod engine;
 pub mod environment;
 pub mod film;
 pub mod integrator;
+pub mod light_choice;
 pub mod lights;
 pub mod optics;
 pub mod sampler;

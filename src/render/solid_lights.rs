@@ -393,6 +393,26 @@ fn slant(h: f64, r1: f64, r2: f64) -> f64 {
 }
 
 impl SolidLight {
+    /// An estimate of the power emitted, summed over the colour channels as
+    /// [`super::lights::Emitter::power`], for choosing
+    /// lights ([`super::light_choice`]): π·L times the primitive's area, scaled by the
+    /// transform's `|det|^(2/3)` (exact under a similarity), as if all of it were visible.
+    pub fn power(&self) -> f64 {
+        let local_area = match &self.surface {
+            LocalSurface::Sphere { r } => 4.0 * PI * r * r,
+            LocalSurface::Box { size } => {
+                2.0 * (size.x * size.y + size.y * size.z + size.z * size.x)
+            }
+            LocalSurface::Cylinder { h, r1, r2 } => {
+                let slant = (h * h + (r1 - r2) * (r1 - r2)).sqrt();
+                PI * (r1 * r1 + r2 * r2) + PI * (r1 + r2) * slant
+            }
+            LocalSurface::Triangles { cdf, .. } => cdf.last().copied().unwrap_or(0.0),
+        };
+        let sum = self.radiance.x + self.radiance.y + self.radiance.z;
+        PI * sum * local_area * self.abs_det.powf(2.0 / 3.0)
+    }
+
     /// The cone strategy applies from `p` (module docs).
     fn cone_from(&self, p: DVec3) -> Option<(DVec3, f64, f64)> {
         let (c, r) = self.round?;

@@ -35,6 +35,7 @@ use crate::scene::{Material, Scene};
 use crate::trace::{Hit, Leaving, Ray, TraceError, Tracer};
 
 use super::environment::Environment;
+use super::light_choice::LightChoice;
 use super::lights::{Emitter, LightError, LightHit, studio_rig};
 use super::optics::beer_transmittance;
 use super::solid_lights::{SolidLight, SolidLights, SolidSample};
@@ -230,6 +231,9 @@ pub struct World<'a> {
     pub solid_lights: SolidLights,
     /// The sky that rays leaving the scene see.
     pub environment: Option<Environment>,
+    /// How next-event estimation chooses among the lights: local lights, then sampled
+    /// emissive solids, then the sky, by their power ([`LightChoice`]).
+    pub light_choice: LightChoice,
     pub has_glass: bool,
 }
 
@@ -294,6 +298,7 @@ impl<'a> World<'a> {
             .collect();
         let object_bvh = (!boxes.is_empty()).then(|| Bvh::build(&boxes, 2));
         let object_convex = object_tracers.iter().map(Tracer::is_convex).collect();
+        let light_choice = choose_lights_by_power(&emitters, &solid_lights, &environment, tree);
         Ok(World {
             tracer,
             objects: object_tracers,
@@ -305,6 +310,7 @@ impl<'a> World<'a> {
             emitters,
             solid_lights,
             environment,
+            light_choice,
             has_glass,
         })
     }
@@ -320,6 +326,12 @@ impl<'a> World<'a> {
             lights: Vec::new(),
             hit_only: leaves,
         };
+        self.light_choice = choose_lights_by_power(
+            &self.emitters,
+            &self.solid_lights,
+            &self.environment,
+            self.tracer.tree(),
+        );
         self
     }
 
@@ -331,11 +343,17 @@ impl<'a> World<'a> {
 
     /// The sampled emissive solid whose leaf is `leaf`, if any.
     pub fn solid_light(&self, leaf: LeafId) -> Option<&SolidLight> {
+        self.solid_light_index(leaf)
+            .map(|i| &self.solid_lights.lights[i])
+    }
+
+    /// The index in `solid_lights.lights` of the sampled emissive solid whose leaf is `leaf`.
+    pub fn solid_light_index(&self, leaf: LeafId) -> Option<usize> {
         // Few emissive leaves in practice, and sorted by leaf: a binary search.
-        let l = &self.solid_lights.lights;
-        l.binary_search_by_key(&leaf, |s| s.leaf)
+        self.solid_lights
+            .lights
+            .binary_search_by_key(&leaf, |s| s.leaf)
             .ok()
-            .map(|i| &l[i])
     }
 
     /// Does the ray from `hit` toward a sample of an emissive solid see that solid there,
@@ -660,4 +678,27 @@ impl<'a> World<'a> {
         });
         blocked
     }
+}
+
+/// The power of each light in [`World::light_count`]'s order: local lights, sampled emissive
+/// solids, then the sky (π·L, channels summed and zenith and horizon averaged, over a disk as wide as the scene's bounding sphere: what a
+/// scene-sized receiver could take from it).
+fn choose_lights_by_power(
+    emitters: &[Emitter],
+    solid_lights: &SolidLights,
+    environment: &Option<Environment>,
+    tree: &LoweredTree,
+) -> LightChoice {
+    let mut powers: Vec<f64> = emitters.iter().map(Emitter::power).collect();
+    powers.extend(solid_lights.lights.iter().map(SolidLight::power));
+    if let Some(env) = environment {
+        let sum = |c: DVec3| c.x + c.y + c.z;
+        let r = tree
+            .bbox()
+            .filter(|b| !b.is_empty())
+            .map_or(1.0, |b| 0.5 * b.size().length());
+        let l = 0.5 * (sum(env.zenith) + sum(env.horizon));
+        powers.push(std::f64::consts::PI * l * std::f64::consts::PI * r * r);
+    }
+    LightChoice::new(&powers)
 }

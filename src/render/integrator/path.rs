@@ -1,5 +1,6 @@
-//! Unbiased path tracing: at every opaque vertex, one light chosen uniformly among the
-//! world's lights (local lights, emissive solids, the sky: [`World::light_count`]) is
+//! Unbiased path tracing: at every opaque vertex, one light chosen among the world's lights
+//! (local lights, emissive solids, the sky: [`World::light_count`]) in proportion to its
+//! power ([`crate::render::light_choice`]) is
 //! sampled (next-event estimation) and one direction is drawn from the BSDF; both
 //! strategies for reaching an area light, an emissive solid or the sky are weighted by
 //! Veach's power heuristic (Veach & Guibas, "Optimally Combining Sampling Techniques for
@@ -48,11 +49,7 @@ impl Integrator for PathTracer {
         let n_local = world.emitters.len();
         let n_solid = world.solid_lights.lights.len();
         let n_lights = world.light_count();
-        let select = if n_lights > 0 {
-            1.0 / n_lights as f64
-        } else {
-            0.0
-        };
+        let choice = &world.light_choice;
         let mut l = DVec3::ZERO;
         let mut beta = DVec3::ONE;
         let mut medium = Medium::default();
@@ -71,7 +68,8 @@ impl Integrator for PathTracer {
                 let w = match prev {
                     None => 1.0,
                     Some((bsdf_pdf, p, _)) => {
-                        let lp = world.emitters[light].pdf(p, r.ray.dir, hit.t) * select;
+                        let lp = world.emitters[light].pdf(p, r.ray.dir, hit.t)
+                            * choice.probability(light);
                         power_heuristic(bsdf_pdf, lp)
                     }
                 };
@@ -82,6 +80,7 @@ impl Integrator for PathTracer {
                     let w = match prev {
                         None => 1.0,
                         Some((bsdf_pdf, _, n)) => {
+                            let select = choice.probability(n_lights - 1);
                             power_heuristic(bsdf_pdf, env.pdf(n, r.ray.dir) * select)
                         }
                     };
@@ -121,8 +120,10 @@ impl Integrator for PathTracer {
                     if let Material::Emissive { radiance, .. } = material
                         && front
                     {
-                        let w = match (prev, world.solid_light(hit.leaf)) {
-                            (Some((bsdf_pdf, p, _)), Some(sl)) => {
+                        let w = match (prev, world.solid_light_index(hit.leaf)) {
+                            (Some((bsdf_pdf, p, _)), Some(i)) => {
+                                let sl = &world.solid_lights.lights[i];
+                                let select = choice.probability(n_local + i);
                                 let lp = sl.pdf(p, r.ray.dir, hit.point, hit.normal) * select;
                                 power_heuristic(bsdf_pdf, lp)
                             }
@@ -137,7 +138,8 @@ impl Integrator for PathTracer {
                     let wo_local = frame.to_local(wo);
                     let (u_light, u_a, u_b) = (s.next_f64(), s.next_f64(), s.next_f64());
                     if n_lights > 0 && bsdf.has_smooth_part() {
-                        let li = ((u_light * n_lights as f64) as usize).min(n_lights - 1);
+                        let li = choice.choose(u_light);
+                        let select = choice.probability(li);
                         let light = if li < n_local {
                             world.emitters[li]
                                 .sample(hit.point, u_a, u_b)
