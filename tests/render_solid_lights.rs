@@ -18,11 +18,12 @@
 
 mod render_common;
 
+use csgkit::csg::lowered::LoweredTree;
 use csgkit::render::integrator::Integrator;
 use csgkit::render::integrator::path::PathTracer;
 use csgkit::render::integrator::whitted::Whitted;
 use csgkit::render::{Budget, CameraRays, ObjectTrees, World, render};
-use csgkit::scene::Material;
+use csgkit::scene::{Material, Scene};
 use glam::DVec3;
 use render_common::*;
 use std::f64::consts::PI;
@@ -42,7 +43,9 @@ struct Estimate {
 
 /// Renders the floor under `emitter` (OpenSCAD source of the emissive solid) with the
 /// path tracer (or `whitted`), with or without sampling the emissive solid.
-fn measure(emitter: &str, sample_solids: bool, spp: u32, integrator: &dyn Integrator) -> Estimate {
+/// The floor (leaf 0, albedo ρ) and the emissive solids of `emitter` (radiance L, black),
+/// seen by the narrow camera of the module docs.
+fn floor_scene(emitter: &str) -> (LoweredTree, Scene) {
     let src = format!("translate([0, 0, -0.5]) cube([40, 40, 1], center = true);\n{emitter}");
     let tree = lowered(&src);
     let sc = scene(
@@ -60,6 +63,11 @@ fn measure(emitter: &str, sample_solids: bool, spp: u32, integrator: &dyn Integr
         vec![],
         Some(camera([6.0, 1.0, 3.0], [0.0; 3], [0.0, 0.0, 1.0], 0.02)),
     );
+    (tree, sc)
+}
+
+fn measure(emitter: &str, sample_solids: bool, spp: u32, integrator: &dyn Integrator) -> Estimate {
+    let (tree, sc) = floor_scene(emitter);
     let objects = ObjectTrees::split(&tree);
     let mut world = World::new(&tree, &objects, &sc).unwrap();
     if !sample_solids {
@@ -308,24 +316,7 @@ fn solid_lights_and_the_sky_keep_the_image_independent_of_threads() {
 #[test]
 fn lights_are_chosen_by_power_and_the_estimate_stays_exact() {
     let two = "translate([0, 0, 4]) sphere(0.5); translate([3, 0, 4]) sphere(1.5);";
-    let tree = lowered(&format!(
-        "translate([0, 0, -0.5]) cube([40, 40, 1], center = true);\n{two}"
-    ));
-    let sc = scene(
-        &tree,
-        |leaf| {
-            if leaf == 0 {
-                diffuse(RHO)
-            } else {
-                Material::Emissive {
-                    radiance: DVec3::splat(L),
-                    albedo: DVec3::ZERO,
-                }
-            }
-        },
-        vec![],
-        None,
-    );
+    let (tree, sc) = floor_scene(two);
     let objects = ObjectTrees::split(&tree);
     let world = World::new(&tree, &objects, &sc).unwrap();
     let choice = &world.light_choice;
