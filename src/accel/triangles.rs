@@ -1,5 +1,5 @@
-//! A bounding volume hierarchy over triangles, for pair queries: which triangles' boxes
-//! meet a given box. The mesh validator uses it to find the candidate pairs of its exact
+//! A bounding volume hierarchy over triangles, for pair queries: which pairs of triangles'
+//! boxes meet. The mesh validator uses it to find the candidate pairs of its exact
 //! triangle–triangle tests, so that a self-intersection check costs about `n log n` box
 //! tests instead of `n²`.
 //!
@@ -9,8 +9,8 @@
 //! exactly the cases a validator must look at. No box is padded and nothing is rounded,
 //! so a pair whose `f64` boxes meet is never missed.
 //!
-//! For all pairs at once ([`TriangleBvh::pair_tasks`], [`TriangleBvh::for_each_pair`]) the
-//! tree is joined with itself (a simultaneous descent of two subtrees, splitting the larger,
+//! All pairs are found at once ([`TriangleBvh::pair_tasks`], [`TriangleBvh::for_each_pair`]):
+//! the tree is joined with itself (a simultaneous descent of two subtrees, splitting the larger,
 //! as in collision detection's BVH-vs-BVH tests; Ericson, "Real-Time Collision Detection",
 //! §6.3.3): each unordered pair of meeting boxes is visited once, and subtrees whose boxes
 //! are apart are never opened, where one query per triangle from the root paid the tree's
@@ -79,34 +79,6 @@ impl TriangleBvh {
 
     pub fn is_empty(&self) -> bool {
         self.bvh.is_empty()
-    }
-
-    /// Calls `visit(j)` for every triangle `j` whose box meets the closed box `query`
-    /// (in an order fixed by the tree, so results are reproducible).
-    pub fn for_each_meeting(&self, query: &Aabb3, mut visit: impl FnMut(u32)) {
-        let nodes = &self.bvh.nodes;
-        if nodes.is_empty() {
-            return;
-        }
-        let mut stack: SmallVec<[u32; 64]> = SmallVec::new();
-        stack.push(0);
-        while let Some(i) = stack.pop() {
-            let n = &nodes[i as usize];
-            if !boxes_meet(n.min, n.max, query.min, query.max) {
-                continue;
-            }
-            if n.count == 0 {
-                stack.push(n.first + 1);
-                stack.push(n.first);
-                continue;
-            }
-            for &item in &self.bvh.items[n.first as usize..(n.first + n.count) as usize] {
-                let b = &self.bvh.boxes[item as usize];
-                if boxes_meet(b.min, b.max, query.min, query.max) {
-                    visit(item);
-                }
-            }
-        }
     }
 }
 
@@ -274,36 +246,21 @@ mod tests {
     }
 
     #[test]
-    fn finds_exactly_the_boxes_brute_force_finds() {
-        let tris = scatter(700);
-        let bvh = TriangleBvh::build(&tris);
-        assert_eq!(bvh.len(), 700);
-        let boxes: Vec<Aabb3> = tris.iter().map(triangle_box).collect();
-        for (i, q) in boxes.iter().enumerate().step_by(7) {
-            let mut found = Vec::new();
-            bvh.for_each_meeting(q, |j| found.push(j));
-            found.sort();
-            let brute: Vec<u32> = (0..boxes.len() as u32)
-                .filter(|&j| {
-                    let b = &boxes[j as usize];
-                    boxes_meet(b.min, b.max, q.min, q.max)
-                })
-                .collect();
-            assert_eq!(found, brute, "query {i}");
-            assert!(found.contains(&(i as u32)));
-        }
-    }
-
-    #[test]
     fn touching_boxes_meet() {
         let a = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
         let b = [[1.0, 0.0, 0.0], [2.0, 0.0, 0.0], [1.0, 1.0, 0.0]];
         let far = [[5.0, 5.0, 5.0], [6.0, 5.0, 5.0], [5.0, 6.0, 5.0]];
         let bvh = TriangleBvh::build(&[a, b, far]);
+        assert_eq!(bvh.len(), 3);
         let mut found = Vec::new();
-        bvh.for_each_meeting(&triangle_box(&a), |j| found.push(j));
-        found.sort();
-        assert_eq!(found, vec![0, 1]);
+        for task in bvh.pair_tasks(1) {
+            bvh.for_each_pair(task, |i, j| found.push((i.min(j), i.max(j))));
+        }
+        assert_eq!(
+            found,
+            vec![(0, 1)],
+            "touching boxes meet; the far one meets none"
+        );
     }
 
     #[test]

@@ -528,8 +528,9 @@ impl Topology {
     }
 }
 
-/// Exact self-intersection test of all candidate pairs, in chunks so that listing can
-/// stop at [`MAX_LISTED_PAIRS`] with the same result for any thread count.
+/// Exact self-intersection test of all candidate pairs (the triangle tree joined with
+/// itself), in rounds of tasks so that listing can stop at [`MAX_LISTED_PAIRS`] with the
+/// same result for any thread count.
 fn self_intersections(
     tris: &[Option<[u32; 3]>],
     degenerate: &[bool],
