@@ -15,6 +15,30 @@ use std::process::ExitCode;
 
 mod cli;
 
+/// mimalloc keeps freed memory for reuse, where glibc returns every block over 32 MB to the
+/// kernel and faults it in again, page by page, on the next allocation: on a 10-million
+/// triangle mesh that was 2.5 M page faults and a third of the CPU time.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
+/// Keeps freed memory committed for reuse instead of handing it back after 10 ms (a CLI run
+/// is short; its peak is what counts), and asks for transparent huge pages (2 MiB: 512×
+/// fewer faults on large arrays). The environment still overrides both
+/// (`MIMALLOC_PURGE_DELAY`, `MIMALLOC_ALLOW_LARGE_OS_PAGES`).
+fn configure_allocator() {
+    use libmimalloc_sys::{
+        mi_option_large_os_pages, mi_option_set_default, mi_option_set_enabled_default, mi_option_t,
+    };
+    // `mi_option_purge_delay` in mimalloc 3's `mimalloc.h` (the crate's constants name
+    // slot 15 by its old meaning).
+    const PURGE_DELAY: mi_option_t = 15;
+    // SAFETY: sets mimalloc options; called first thing in main, before any thread exists.
+    unsafe {
+        mi_option_set_default(PURGE_DELAY, -1);
+        mi_option_set_enabled_default(mi_option_large_os_pages, true);
+    }
+}
+
 /// Constructive solid geometry in the OpenSCAD language.
 ///
 /// csgkit reads models written in the OpenSCAD language (`.scad`, or OpenSCAD's own `.csg`
@@ -120,6 +144,7 @@ enum Dialect {
 }
 
 fn main() -> ExitCode {
+    configure_allocator();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
