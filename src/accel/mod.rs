@@ -25,6 +25,7 @@ use smallvec::SmallVec;
 
 use crate::csg::bounds::Aabb3;
 
+mod radix;
 pub mod triangles;
 
 /// `1 + 2γ₃` (pbrt's `gamma(3)` with ε = 2⁻⁵³): enlarges the far end of a slab.
@@ -119,11 +120,11 @@ impl Bvh {
         Bvh::build_with(boxes, max_per_leaf, BvhBuildParams::medium_build())
     }
 
-    /// [`Bvh::build`] with obvhs' fast preset (less search, fewer reinsertions), for trees
-    /// built once per query set over millions of boxes, such as a mesh's triangles for its
-    /// overlap test, where the build would otherwise cost more than the queries save.
-    pub fn build_for_overlap(boxes: &[Aabb3], max_per_leaf: u32) -> Bvh {
-        Bvh::build_with(boxes, max_per_leaf, BvhBuildParams::fast_build())
+    /// A linear BVH over `boxes` ([`radix`]): cheap to build and lean, for trees built once
+    /// per query set over millions of boxes, such as a mesh's triangles for its overlap
+    /// test. Takes the boxes (the tree keeps them).
+    pub fn build_for_overlap(boxes: Vec<Aabb3>, max_per_leaf: u32) -> Bvh {
+        radix::build(boxes, max_per_leaf)
     }
 
     fn build_with(boxes: &[Aabb3], max_per_leaf: u32, mut params: BvhBuildParams) -> Bvh {

@@ -3,8 +3,8 @@
 //! triangle–triangle tests, so that a self-intersection check costs about `n log n` box
 //! tests instead of `n²`.
 //!
-//! The tree is [`super::Bvh`] (obvhs' PLOC shape, boxes refitted in `f64` from the exact
-//! triangle boxes), traversed here with *closed* box overlap: boxes that only touch, and
+//! The tree is [`super::Bvh`] built as a linear BVH over the triangles' Morton order
+//! ([`super::radix`]; boxes refitted in `f64` from the exact triangle boxes), traversed here with *closed* box overlap: boxes that only touch, and
 //! the flat boxes of axis-aligned triangles, still count, because touching triangles are
 //! exactly the cases a validator must look at. No box is padded and nothing is rounded,
 //! so a pair whose `f64` boxes meet is never missed.
@@ -19,6 +19,7 @@
 //! Knows nothing of meshes beyond three corners per triangle.
 
 use glam::DVec3;
+use rayon::prelude::*;
 use smallvec::SmallVec;
 
 use super::Bvh;
@@ -57,7 +58,7 @@ impl TriangleBvh {
     /// `corners[i]`). Triangles with a non-finite corner are left out.
     pub fn build(corners: &[[[f64; 3]; 3]]) -> TriangleBvh {
         let boxes: Vec<Aabb3> = corners
-            .iter()
+            .par_iter()
             .map(|c| {
                 let b = triangle_box(c);
                 if b.min.is_finite() && b.max.is_finite() {
@@ -68,7 +69,7 @@ impl TriangleBvh {
             })
             .collect();
         TriangleBvh {
-            bvh: Bvh::build_for_overlap(&boxes, TRIANGLES_PER_LEAF),
+            bvh: Bvh::build_for_overlap(boxes, TRIANGLES_PER_LEAF),
         }
     }
 

@@ -33,8 +33,8 @@
 //! files, of the mesher or of the solid the mesh came from.
 
 mod intersect;
+mod topology;
 
-use std::collections::HashMap;
 use std::fmt;
 
 use glam::DVec3;
@@ -42,6 +42,7 @@ use rayon::prelude::*;
 
 use super::IndexedMesh;
 use crate::accel::triangles::TriangleBvh;
+use topology::{EdgeKind, Topology};
 
 /// Self-intersecting pairs beyond this many are not listed (a hopeless mesh would
 /// otherwise need memory quadratic in its size); the report says it stopped.
@@ -245,7 +246,7 @@ pub fn validate(mesh: &IndexedMesh) -> MeshReport {
         || self_intersections(&tris, &degenerate, &all_corners),
     );
     report.vertices = topo.vertex_count;
-    for e in &topo.edges {
+    for e in &topo.bad_edges {
         let issue = || EdgeIssue {
             vertices: [e.lo, e.hi],
             triangles: e.uses,
@@ -320,212 +321,6 @@ fn is_degenerate(t: &[u32; 3], p: &[DVec3; 3], cross: DVec3, min_height: f64) ->
         .max((p[2] - p[1]).length())
         .max((p[0] - p[2]).length());
     collinear || cross.length() <= min_height * longest
-}
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum EdgeKind {
-    Manifold,
-    Open,
-    NonManifold,
-    Misoriented,
-}
-
-#[derive(Debug, Clone)]
-struct Edge {
-    lo: u32,
-    hi: u32,
-    uses: usize,
-    kind: EdgeKind,
-}
-
-#[derive(Debug, Clone, Default)]
-struct Shell {
-    triangles: Vec<usize>,
-    vertices: usize,
-    edges: usize,
-    /// Closed, every edge manifold and consistently oriented.
-    sound: bool,
-}
-
-impl Shell {
-    fn genus(&self) -> i64 {
-        let chi = self.vertices as i64 - self.edges as i64 + self.triangles.len() as i64;
-        (2 - chi) / 2
-    }
-}
-
-/// Edges, fans and shells of the valid triangles (with a repeated vertex left out).
-struct Topology {
-    edges: Vec<Edge>,
-    /// Vertices with more than one fan, and the count.
-    pinched_vertices: Vec<(u32, usize)>,
-    shells: Vec<Shell>,
-    vertex_count: usize,
-}
-
-struct UnionFind(Vec<u32>);
-
-impl UnionFind {
-    fn new(n: usize) -> UnionFind {
-        UnionFind((0..n as u32).collect())
-    }
-    fn find(&mut self, mut x: u32) -> u32 {
-        while self.0[x as usize] != x {
-            let up = self.0[self.0[x as usize] as usize];
-            self.0[x as usize] = up;
-            x = up;
-        }
-        x
-    }
-    fn union(&mut self, a: u32, b: u32) {
-        let (a, b) = (self.find(a), self.find(b));
-        if a != b {
-            self.0[a.max(b) as usize] = a.min(b);
-        }
-    }
-}
-
-impl Topology {
-    fn build(tris: &[Option<[u32; 3]>]) -> Topology {
-        let usable = |i: usize| -> Option<[u32; 3]> {
-            let t = tris[i]?;
-            let repeated = t[0] == t[1] || t[1] == t[2] || t[2] == t[0];
-            (!repeated).then_some(t)
-        };
-        // Directed sides (lo, hi, triangle, corner of lo, runs lo→hi), sorted by edge.
-        let mut sides: Vec<(u32, u32, u32, u8, bool)> = Vec::with_capacity(tris.len() * 3);
-        for i in 0..tris.len() {
-            let Some(t) = usable(i) else { continue };
-            for k in 0..3 {
-                let (a, b) = (t[k], t[(k + 1) % 3]);
-                let (lo_corner, hi_corner) = (k as u8, ((k + 1) % 3) as u8);
-                if a < b {
-                    sides.push((a, b, i as u32, lo_corner, true));
-                } else {
-                    sides.push((b, a, i as u32, hi_corner, false));
-                }
-            }
-        }
-        sides.par_sort_unstable();
-        let corner = |tri: u32, k: u8| tri * 3 + k as u32;
-        let mut shells_uf = UnionFind::new(tris.len());
-        let mut fans_uf = UnionFind::new(tris.len() * 3);
-        let mut edges = Vec::new();
-        let mut on_bad_edge: Vec<u32> = Vec::new();
-        let mut start = 0;
-        while start < sides.len() {
-            let (lo, hi) = (sides[start].0, sides[start].1);
-            let mut end = start;
-            while end < sides.len() && sides[end].0 == lo && sides[end].1 == hi {
-                end += 1;
-            }
-            let group = &sides[start..end];
-            for s in &group[1..] {
-                shells_uf.union(group[0].2, s.2);
-            }
-            let kind = match group.len() {
-                1 => EdgeKind::Open,
-                2 if group[0].4 == group[1].4 => EdgeKind::Misoriented,
-                2 => EdgeKind::Manifold,
-                _ => EdgeKind::NonManifold,
-            };
-            if group.len() == 2 {
-                // The two triangles are one fan at both ends of the edge.
-                let (t0, t1) = (group[0].2, group[1].2);
-                let (k0, k1) = (group[0].3, group[1].3);
-                fans_uf.union(corner(t0, k0), corner(t1, k1));
-                let other = |tri: u32, k: u8| {
-                    let t = tris[tri as usize].expect("usable");
-                    (0..3u8)
-                        .find(|&j| j != k && t[j as usize] == hi)
-                        .unwrap_or(k)
-                };
-                fans_uf.union(corner(t0, other(t0, k0)), corner(t1, other(t1, k1)));
-            } else if group.len() > 2 {
-                on_bad_edge.extend([lo, hi]);
-            }
-            edges.push(Edge {
-                lo,
-                hi,
-                uses: group.len(),
-                kind,
-            });
-            start = end;
-        }
-        on_bad_edge.sort_unstable();
-        on_bad_edge.dedup();
-
-        // Fans per vertex: distinct corner roots among its corners.
-        let mut vertex_fans: Vec<(u32, u32)> = Vec::new();
-        for i in 0..tris.len() {
-            let Some(t) = usable(i) else { continue };
-            for k in 0..3u8 {
-                vertex_fans.push((t[k as usize], fans_uf.find(corner(i as u32, k))));
-            }
-        }
-        vertex_fans.par_sort_unstable();
-        vertex_fans.dedup();
-        let mut pinched_vertices = Vec::new();
-        let mut vertex_count = 0;
-        for run in vertex_fans.chunk_by(|a, b| a.0 == b.0) {
-            vertex_count += 1;
-            let v = run[0].0;
-            if run.len() > 1 && on_bad_edge.binary_search(&v).is_err() {
-                pinched_vertices.push((v, run.len()));
-            }
-        }
-
-        let shells = Self::shells(tris, &usable, &mut shells_uf, &edges, &sides);
-        Topology {
-            edges,
-            pinched_vertices,
-            shells,
-            vertex_count,
-        }
-    }
-
-    fn shells(
-        tris: &[Option<[u32; 3]>],
-        usable: &dyn Fn(usize) -> Option<[u32; 3]>,
-        uf: &mut UnionFind,
-        edges: &[Edge],
-        sides: &[(u32, u32, u32, u8, bool)],
-    ) -> Vec<Shell> {
-        let mut shell_of_root: HashMap<u32, usize> = HashMap::new();
-        let mut shells: Vec<Shell> = Vec::new();
-        let mut shell_of_tri = vec![usize::MAX; tris.len()];
-        let mut verts: Vec<(usize, u32)> = Vec::new();
-        for (i, slot) in shell_of_tri.iter_mut().enumerate() {
-            let Some(t) = usable(i) else { continue };
-            let root = uf.find(i as u32);
-            let s = *shell_of_root.entry(root).or_insert_with(|| {
-                shells.push(Shell {
-                    sound: true,
-                    ..Shell::default()
-                });
-                shells.len() - 1
-            });
-            *slot = s;
-            shells[s].triangles.push(i);
-            verts.extend(t.iter().map(|&v| (s, v)));
-        }
-        verts.par_sort_unstable();
-        verts.dedup();
-        for &(s, _) in &verts {
-            shells[s].vertices += 1;
-        }
-        // Each edge belongs to the shell of its first side's triangle.
-        let mut k = 0;
-        for e in edges {
-            let s = shell_of_tri[sides[k].2 as usize];
-            shells[s].edges += 1;
-            if e.kind != EdgeKind::Manifold {
-                shells[s].sound = false;
-            }
-            k += e.uses;
-        }
-        shells
-    }
 }
 
 /// Exact self-intersection test of all candidate pairs (the triangle tree joined with
