@@ -47,14 +47,23 @@ pub(super) fn build(boxes: Vec<Aabb3>, max_per_leaf: u32) -> Bvh {
         DVec3::splat(((1u32 << BITS) - 1) as f64) / extent,
         DVec3::ZERO,
     );
+    // Unusable boxes get a key above every Morton code (63 bits), so they sort last and
+    // are cut off (an indexed collect: a filtered one was ten times slower).
     let mut keys: Vec<(u64, u32)> = boxes
         .par_iter()
         .enumerate()
-        .filter(|(_, b)| usable(b))
-        .map(|(i, b)| (morton(((centre(b) - lo) * scale).to_array()), i as u32))
+        .map(|(i, b)| {
+            let key = if usable(b) {
+                morton(((centre(b) - lo) * scale).to_array())
+            } else {
+                u64::MAX
+            };
+            (key, i as u32)
+        })
         .collect();
     // Keys are distinct (the index breaks ties), so the order is fixed.
     keys.par_sort_unstable();
+    keys.truncate(keys.partition_point(|k| k.0 != u64::MAX));
     let codes: Vec<u64> = keys.iter().map(|k| k.0).collect();
     let items: Vec<u32> = keys.into_iter().map(|k| k.1).collect();
     let mut nodes = split(&codes, max_per_leaf.max(1));
@@ -85,8 +94,8 @@ fn morton(q: [f64; 3]) -> u64 {
 }
 
 /// The tree's nodes over the sorted `codes`, boxes not yet set: each range is split where
-/// its highest differing bit changes (in the middle when all its codes are equal) until it
-/// holds at most `max_per_leaf` items. Children follow their parent, in pairs.
+/// its highest differing bit changes (in the middle when all its codes are equal or it
+/// holds at most two leaves' worth) until it holds at most `max_per_leaf` items. Children follow their parent, in pairs.
 fn split(codes: &[u64], max_per_leaf: u32) -> Vec<Node> {
     let node = |first: u32, count: u32| Node {
         min: DVec3::INFINITY,
@@ -94,7 +103,10 @@ fn split(codes: &[u64], max_per_leaf: u32) -> Vec<Node> {
         first,
         count,
     };
-    let mut nodes = vec![node(0, 0)];
+    // A tree with at least one item per leaf has fewer than 2n nodes; reserving them
+    // (address space, not memory) spares the copies of a growing array.
+    let mut nodes = Vec::with_capacity(2 * codes.len().max(1));
+    nodes.push(node(0, 0));
     let mut stack = vec![(0usize, 0usize, codes.len())];
     while let Some((at, lo, hi)) = stack.pop() {
         if hi - lo <= max_per_leaf as usize {
@@ -102,7 +114,9 @@ fn split(codes: &[u64], max_per_leaf: u32) -> Vec<Node> {
             continue;
         }
         let differing = codes[lo] ^ codes[hi - 1];
-        let mid = if differing == 0 {
+        // Near the leaves an even split makes fuller leaves (fewer nodes to visit); the
+        // items are neighbours on the curve there anyway.
+        let mid = if differing == 0 || hi - lo <= 2 * max_per_leaf as usize {
             (lo + hi) / 2
         } else {
             let bit = 63 - differing.leading_zeros();

@@ -314,9 +314,11 @@ fn assemble(
     mut clock: Stages,
 ) -> Result<MeshOutput, MeshError> {
     let (grid, table, tracer, field, tree) = (cx.grid, cx.table, cx.tracer, cx.field, cx.tree);
-    let mut quads = Vec::new();
-    let mut crossings = Vec::new();
-    let mut seeds = Vec::new();
+    // Sized up front: growing these (hundreds of MB on a large model) copied them again
+    // and again.
+    let mut quads = Vec::with_capacity(per_chunk.iter().map(|r| r.quads.len()).sum());
+    let mut crossings = Vec::with_capacity(per_chunk.iter().map(|r| r.crossings.len()).sum());
+    let mut seeds = Vec::with_capacity(per_chunk.iter().map(|r| r.seeds.len()).sum());
     let (mut evaluated, mut traced, mut bisected) = (0, 0, 0);
     let mut thin = ThinFeatures::default();
     for r in per_chunk {
@@ -345,12 +347,12 @@ fn assemble(
         });
     }
     let mut edges: Vec<(u64, u32)> = quads
-        .iter()
+        .par_iter()
         .enumerate()
         .map(|(i, q)| (edge_key(q.start, q.axis), i as u32))
         .collect();
-    edges.sort_unstable();
-    seeds.sort_unstable();
+    edges.par_sort_unstable();
+    seeds.par_sort_unstable();
     seeds.dedup_by_key(|s| s.0);
     let split_cells = {
         let mut cells: Vec<u64> = seeds.iter().map(|s| s.0 >> 2).collect();
