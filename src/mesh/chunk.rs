@@ -13,6 +13,7 @@ use super::nets::{self, RawQuad, VertexSeed};
 use super::refine::{self, EdgeCrossing};
 use super::sparse::{self, SIDE, SurfaceChunk, global_sample, linear};
 use super::topology::SheetTable;
+use crate::csg::bounds::Aabb3;
 use crate::sdf::DistanceField;
 use crate::trace::{Intervals, Ray, Tracer};
 
@@ -83,7 +84,7 @@ pub fn mesh_chunk(
         flips: Vec::new(),
     };
     if flips.is_empty() {
-        thin_features(grid, tracer, &samples, chunk.coord, &mut result);
+        thin_features(grid, tracer, chunk, &samples, &mut result);
     }
     result
 }
@@ -102,21 +103,32 @@ fn apply_flips(samples: &mut sparse::ChunkSamples, coord: [u32; 3], flips: &[u64
     }
 }
 
+/// Same-sign edges the Lipschitz bound cannot clear are first bounded by the chunk's tape
+/// over the edge (exact for spheres and boxes): most are cleared there, and only the rest
+/// are traced.
 fn thin_features(
     grid: &Grid,
     tracer: &Tracer<'_>,
+    chunk: &SurfaceChunk<'_>,
     samples: &sparse::ChunkSamples,
-    coord: [u32; 3],
     result: &mut ChunkResult,
 ) {
-    let candidates = nets::thin_candidates(samples, coord, grid.h);
-    result.traced += candidates.len() as u64;
+    let candidates = nets::thin_candidates(samples, chunk.coord, grid.h);
     let mut out = Intervals::new();
     for &(start, axis, va, vb) in &candidates {
         let a = grid.point(start);
         let mut e = start;
         e[axis] += 1;
-        let ray = Ray::new(a, grid.point(e) - a);
+        let b = grid.point(e);
+        let range = chunk.tape.bound(&Aabb3 {
+            min: a.min(b),
+            max: a.max(b),
+        });
+        if range.lo > 0.0 || range.hi < 0.0 {
+            continue;
+        }
+        result.traced += 1;
+        let ray = Ray::new(a, b - a);
         tracer.intervals(&ray, 0.0, 1.0, &mut out);
         for iv in &out {
             if !iv.enter.is_clipped() && !iv.exit.is_clipped() {
