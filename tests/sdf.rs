@@ -892,3 +892,47 @@ fn extreme_scales() {
         }
     }
 }
+
+/// A tape pruned to a box where one sphere alone is the solid is that leaf (not negated),
+/// and along any segment in the box the tracer's intervals of that leaf alone are the
+/// whole tree's, bit for bit; where the box sees the sphere subtracted, the tape is not a
+/// sole leaf.
+#[test]
+fn a_sole_leaf_tape_traces_like_the_whole_tree() {
+    use csgkit::trace::{Intervals, Ray, Tracer};
+    let tree = lowered(
+        "union() { sphere(1, $fn = 64); translate([5, 0, 0]) sphere(1.5, $fn = 64); \
+         translate([0, 5, 0]) difference() { cube(4, center = true); sphere(1); } }",
+    );
+    let f = DistanceField::new(&tree);
+    let tracer = Tracer::new(&tree).expect("traceable");
+    let near_first = Aabb3::new(DVec3::splat(-1.2), DVec3::splat(1.2));
+    let Pruned::Tape(t) = f.tape().prune(&near_first, PruneMode::Sign) else {
+        panic!("the box holds the first sphere's surface");
+    };
+    let leaf = t.sole_leaf().expect("one sphere is all the solid here");
+    let in_hole = Aabb3::new(DVec3::new(-1.1, 3.9, -1.1), DVec3::new(1.1, 6.1, 1.1));
+    let Pruned::Tape(hole) = f.tape().prune(&in_hole, PruneMode::Sign) else {
+        panic!("the box holds the cavity's surface");
+    };
+    assert_eq!(
+        hole.sole_leaf(),
+        None,
+        "a subtracted sphere is a negated leaf"
+    );
+    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let (mut whole, mut alone) = (Intervals::new(), Intervals::new());
+    let mut crossings = 0;
+    for _ in 0..2000 {
+        let (a, b) = (rng.point(&near_first), rng.point(&near_first));
+        let ray = Ray::new(a, b - a);
+        tracer.intervals(&ray, 0.0, 1.0, &mut whole);
+        tracer.leaf_intervals(leaf, &ray, 0.0, 1.0, &mut alone);
+        assert_eq!(whole, alone, "segment {a} → {b}");
+        crossings += whole.len();
+    }
+    assert!(
+        crossings > 500,
+        "the segments should cross the sphere: {crossings}"
+    );
+}

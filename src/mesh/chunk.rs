@@ -56,15 +56,19 @@ pub fn mesh_chunk(
         apply_flips(&mut samples, chunk.coord, flips);
     }
     let (quads, seeds) = nets::chunk_quads(chunk.coord, &samples, table);
+    // The chunk's sign-pruned tape covers all its samples: when it is one leaf, the solid
+    // is that leaf along every edge here.
+    let only = chunk.tape.sole_leaf();
     let mut bisected = 0;
     let crossings: Vec<EdgeCrossing> = quads
         .iter()
         .map(|q| {
             let mut end = q.start;
             end[q.axis] += 1;
-            let c = refine::edge_crossing(
+            let c = refine::edge_crossing_of(
                 tracer,
                 field,
+                only,
                 grid.point(q.start),
                 grid.point(end),
                 q.start_inside,

@@ -35,9 +35,26 @@ pub fn edge_crossing(
     b: DVec3,
     a_inside: bool,
 ) -> EdgeCrossing {
+    edge_crossing_of(tracer, field, None, a, b, a_inside)
+}
+
+/// [`edge_crossing`], knowing that the solid along the segment is the leaf `only` alone
+/// when it is given (a field pruned to a box holding the segment is that leaf): its
+/// intervals are all the tracer needs to find.
+pub fn edge_crossing_of(
+    tracer: &Tracer<'_>,
+    field: &DistanceField,
+    only: Option<LeafId>,
+    a: DVec3,
+    b: DVec3,
+    a_inside: bool,
+) -> EdgeCrossing {
     let ray = Ray::new(a, b - a);
     let mut out = Intervals::new();
-    tracer.intervals(&ray, 0.0, 1.0, &mut out);
+    match only {
+        Some(leaf) => tracer.leaf_intervals(leaf, &ray, 0.0, 1.0, &mut out),
+        None => tracer.intervals(&ray, 0.0, 1.0, &mut out),
+    }
     let mut found = None;
     for iv in &out {
         let c = if a_inside { iv.exit } else { iv.enter };

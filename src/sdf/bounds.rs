@@ -446,6 +446,14 @@ impl<'a> Tape<'a> {
         self.data.kept_leaves(self.field, aabb, mode, scratch)
     }
 
+    /// The leaf whose own signed distance this whole tape is (not negated), if it is one.
+    pub fn sole_leaf(&self) -> Option<LeafId> {
+        match self.data.code.as_slice() {
+            [Op::Leaf(l)] => Some(LeafId(*l)),
+            _ => None,
+        }
+    }
+
     /// The leaves this tape reads, sorted.
     pub fn leaves(&self) -> &[LeafId] {
         &self.data.leaves

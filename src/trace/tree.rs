@@ -396,6 +396,29 @@ impl<'t> Tracer<'t> {
         });
     }
 
+    /// As [`intervals`](Self::intervals) for the solid of one leaf alone. Where a caller
+    /// knows that the whole solid equals that leaf along the segment (a distance field
+    /// pruned to a box around it is that leaf), this is what `intervals` gives there,
+    /// without walking the tree.
+    pub fn leaf_intervals(
+        &self,
+        leaf: LeafId,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        out: &mut Intervals,
+    ) {
+        out.clear();
+        if leaf.0 as usize >= self.leaves.len() || !(t_min <= t_max) || !usable(ray) {
+            return;
+        }
+        let q = self.query(ray, t_min, None);
+        with_scratch(|s| {
+            self.eval_leaf(leaf.0, &q, s);
+            self.emit(&s.buf, t_min, t_max, out);
+        });
+    }
+
     /// As [`intervals`](Self::intervals) for a ray leaving a surface, beyond its `t_min`.
     pub fn intervals_leaving(&self, l: &Leaving, t_max: f64, out: &mut Intervals) {
         out.clear();
