@@ -91,6 +91,10 @@ struct Node {
     count: u32,
 }
 
+/// The most boxes the mesh validator's overlap tree gives to obvhs' PLOC builder
+/// ([`Bvh::build_for_overlap`]).
+pub const OVERLAP_PLOC_MAX: usize = 1 << 20;
+
 /// A binary BVH over numbered boxes (items `0..n`).
 #[derive(Debug, Clone, Default)]
 pub struct Bvh {
@@ -120,11 +124,18 @@ impl Bvh {
         Bvh::build_with(boxes, max_per_leaf, BvhBuildParams::medium_build())
     }
 
-    /// A linear BVH over `boxes` ([`radix`]): cheap to build and lean, for trees built once
-    /// per query set over millions of boxes, such as a mesh's triangles for its overlap
-    /// test. Takes the boxes (the tree keeps them).
-    pub fn build_for_overlap(boxes: Vec<Aabb3>, max_per_leaf: u32) -> Bvh {
-        radix::build(boxes, max_per_leaf)
+    /// A hierarchy for overlap queries, built once per query set (a mesh's triangles for
+    /// its self-intersection test). Takes the boxes (the tree keeps them). Up to `ploc_max`
+    /// boxes ([`OVERLAP_PLOC_MAX`] for the validator): obvhs' fast preset, whose trees are tighter where box
+    /// sizes vary widely (the Menger sponge's mesh: 20 % faster overlap tests than the
+    /// linear BVH's); beyond, the linear BVH ([`radix`]), whose build needs a fraction of
+    /// PLOC's memory (gigabytes at ten million boxes).
+    pub fn build_for_overlap(boxes: Vec<Aabb3>, max_per_leaf: u32, ploc_max: usize) -> Bvh {
+        if boxes.len() <= ploc_max {
+            Bvh::build_with(&boxes, max_per_leaf, BvhBuildParams::fast_build())
+        } else {
+            radix::build(boxes, max_per_leaf)
+        }
     }
 
     fn build_with(boxes: &[Aabb3], max_per_leaf: u32, mut params: BvhBuildParams) -> Bvh {

@@ -57,6 +57,12 @@ impl TriangleBvh {
     /// Builds the hierarchy over triangles given by their corners (triangle `i` is
     /// `corners[i]`). Triangles with a non-finite corner are left out.
     pub fn build(corners: &[[[f64; 3]; 3]]) -> TriangleBvh {
+        TriangleBvh::build_with(corners, super::OVERLAP_PLOC_MAX)
+    }
+
+    /// [`TriangleBvh::build`] with the size up to which obvhs builds the tree (above, the
+    /// linear BVH does).
+    fn build_with(corners: &[[[f64; 3]; 3]], ploc_max: usize) -> TriangleBvh {
         let boxes: Vec<Aabb3> = corners
             .par_iter()
             .map(|c| {
@@ -69,7 +75,7 @@ impl TriangleBvh {
             })
             .collect();
         TriangleBvh {
-            bvh: Bvh::build_for_overlap(boxes, TRIANGLES_PER_LEAF),
+            bvh: Bvh::build_for_overlap(boxes, TRIANGLES_PER_LEAF, ploc_max),
         }
     }
 
@@ -266,8 +272,15 @@ mod tests {
 
     #[test]
     fn the_self_join_visits_each_meeting_pair_once() {
+        // Both trees: obvhs' (small meshes) and the linear BVH (large ones).
+        for ploc_max in [usize::MAX, 0] {
+            self_join_matches_brute_force(ploc_max);
+        }
+    }
+
+    fn self_join_matches_brute_force(ploc_max: usize) {
         let tris = scatter(900);
-        let bvh = TriangleBvh::build(&tris);
+        let bvh = TriangleBvh::build_with(&tris, ploc_max);
         let boxes: Vec<Aabb3> = tris.iter().map(triangle_box).collect();
         let brute: Vec<(u32, u32)> = (0..boxes.len() as u32)
             .flat_map(|i| ((i + 1)..boxes.len() as u32).map(move |j| (i, j)))
@@ -292,9 +305,9 @@ mod tests {
             assert_eq!(
                 all,
                 found.len(),
-                "a pair was visited twice (tasks of {items})"
+                "a pair was visited twice (tasks of {items}, PLOC up to {ploc_max})"
             );
-            assert_eq!(found, brute, "tasks of {items}");
+            assert_eq!(found, brute, "tasks of {items}, PLOC up to {ploc_max}");
         }
     }
 }

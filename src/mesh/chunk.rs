@@ -16,6 +16,7 @@ use super::topology::SheetTable;
 use crate::csg::bounds::Aabb3;
 use crate::sdf::DistanceField;
 use crate::trace::{Intervals, Ray, Tracer};
+use rayon::prelude::*;
 
 /// What one chunk contributes.
 pub struct ChunkResult {
@@ -59,24 +60,23 @@ pub fn mesh_chunk(
     // The chunk's sign-pruned tape covers all its samples: when it is one leaf, the solid
     // is that leaf along every edge here.
     let only = chunk.tape.sole_leaf();
-    let mut bisected = 0;
+    // In parallel within the chunk too: a small model has fewer chunks than a few per core.
     let crossings: Vec<EdgeCrossing> = quads
-        .iter()
+        .par_iter()
         .map(|q| {
             let mut end = q.start;
             end[q.axis] += 1;
-            let c = refine::edge_crossing_of(
+            refine::edge_crossing_of(
                 tracer,
                 field,
                 only,
                 grid.point(q.start),
                 grid.point(end),
                 q.start_inside,
-            );
-            bisected += c.leaf.is_none() as u64;
-            c
+            )
         })
         .collect();
+    let bisected = crossings.iter().filter(|c| c.leaf.is_none()).count() as u64;
     let mut result = ChunkResult {
         traced: crossings.len() as u64,
         quads,
