@@ -96,7 +96,7 @@ impl<'f> LocalField<'f> {
             return local;
         }
         let mut cells: Vec<[i64; 3]> = positions.iter().filter_map(|&p| local.cell(p)).collect();
-        cells.sort_unstable_by_key(|&c| pack(c));
+        cells.par_sort_unstable_by_key(|&c| pack(c));
         cells.dedup();
         let aabb = |lo: [i64; 3], n: i64| {
             let lo = origin + DVec3::new(lo[0] as f64, lo[1] as f64, lo[2] as f64) * side;
@@ -111,7 +111,7 @@ impl<'f> LocalField<'f> {
             .iter()
             .map(|&c| (c.map(|x| x.div_euclid(COARSE)), c))
             .collect();
-        by_coarse.sort_unstable_by_key(|&(k, c)| (pack(k), pack(c)));
+        by_coarse.par_sort_unstable_by_key(|&(k, c)| (pack(k), pack(c)));
         let mut groups: Vec<&[([i64; 3], [i64; 3])]> = Vec::new();
         let mut rest = &by_coarse[..];
         while let Some(&(k, _)) = rest.first() {
@@ -154,7 +154,7 @@ impl<'f> LocalField<'f> {
             })
             .collect();
         let mut all: Vec<Pruned2<'f>> = tapes.into_iter().flatten().collect();
-        all.sort_unstable_by_key(|e| e.key);
+        all.par_sort_unstable_by_key(|e| e.key);
         for e in all {
             local.keys.push(e.key);
             local.tapes.push(e.values);
