@@ -100,6 +100,10 @@ struct VolumeArgs {
     /// Print the result as JSON.
     #[arg(long)]
     json: bool,
+    /// Integrate by quadrature even where closed forms apply (one sphere, box or cone
+    /// frustum, or a union of them lying apart).
+    #[arg(long)]
+    quadrature: bool,
     /// Print nothing on standard error but errors.
     #[arg(short, long)]
     quiet: bool,
@@ -306,7 +310,11 @@ fn volume(args: &VolumeArgs) -> ExitCode {
     };
     let start = std::time::Instant::now();
     let bar = progress_bar(args.quiet, "rays");
+    let closed = (!args.quadrature)
+        .then(|| csgkit::props::closed_form(&tree))
+        .flatten();
     let props = match tree.bbox().filter(|b| !b.is_empty()) {
+        _ if closed.is_some() => closed.expect("checked"),
         Some(bbox) => mass_properties(
             &csgkit::props::ExactSolid::new(&tracer),
             &bbox,
@@ -355,6 +363,16 @@ fn volume_text(p: &csgkit::props::MassProperties, seconds: f64) -> String {
             v3(p.bbox.max)
         ));
     }
+    if p.closed_form_parts > 0 {
+        let what = match p.closed_form_parts {
+            1 => "one primitive".to_string(),
+            n => format!("{n} primitives lying apart"),
+        };
+        out.push_str(&format!(
+            "method    closed form: {what}, no rays ({seconds:.3} s; --quadrature to integrate)\n"
+        ));
+        return out;
+    }
     out.push_str(&format!(
         "rays      {} ({}×{} base grid per axis) in {:.2} s, {:.1} M rays/s\n",
         p.rays,
@@ -401,6 +419,7 @@ fn volume_json(p: &csgkit::props::MassProperties, seconds: f64) -> String {
         "rays": p.rays,
         "grid": p.grid,
         "converged": p.converged,
+        "closed_form_parts": p.closed_form_parts,
         "seconds": seconds,
     });
     format!(

@@ -348,6 +348,7 @@ pub fn mass_properties_grid<S: RayIntervals>(
                 },
                 rays,
                 grid: n,
+                closed_form_parts: 0,
                 converged,
             };
         }

@@ -15,11 +15,13 @@
 //! not depend on the thread count. Knows nothing of files, the language or rendering.
 
 mod grid;
+mod parts;
 mod quad;
 mod rows;
 mod silhouette;
 
 pub use grid::{mass_properties_at, mass_properties_grid};
+pub use parts::closed_form;
 pub use quad::Hint;
 pub use silhouette::Line;
 
@@ -246,6 +248,9 @@ pub struct MassProperties {
     pub grid: u32,
     /// The tolerance was reached (otherwise `max_rays` stopped the refinement).
     pub converged: bool,
+    /// Primitives summed in closed form ([`closed_form`]; then no ray was traced), 0 when
+    /// integrated.
+    pub closed_form_parts: u64,
 }
 
 impl MassProperties {
@@ -261,6 +266,7 @@ impl MassProperties {
             rays: 0,
             grid: 0,
             converged: true,
+            closed_form_parts: 0,
         }
     }
 }
@@ -321,6 +327,7 @@ pub fn mass_properties<S: RayIntervals>(
         },
         rays,
         grid: samples as u32,
+        closed_form_parts: 0,
         converged: rays <= accuracy.max_rays
             && volume_error <= accuracy.tolerance * volume.abs()
             && area_error <= accuracy.tolerance.sqrt() * area.abs(),
