@@ -313,15 +313,15 @@ fn volume(args: &VolumeArgs) -> ExitCode {
     let closed = (!args.quadrature)
         .then(|| csgkit::props::closed_form(&tree))
         .flatten();
-    let props = match tree.bbox().filter(|b| !b.is_empty()) {
-        _ if closed.is_some() => closed.expect("checked"),
-        Some(bbox) => mass_properties(
+    let props = match (closed, tree.bbox().filter(|b| !b.is_empty())) {
+        (Some(exact), _) => exact,
+        (None, Some(bbox)) => mass_properties(
             &csgkit::props::ExactSolid::new(&tracer),
             &bbox,
             &accuracy,
             |rays| bar.set_position(rays),
         ),
-        None => csgkit::props::MassProperties::empty(),
+        (None, None) => csgkit::props::MassProperties::empty(),
     };
     bar.finish_and_clear();
     let seconds = start.elapsed().as_secs_f64();
