@@ -101,7 +101,7 @@ struct VolumeArgs {
     #[arg(long)]
     json: bool,
     /// Integrate by quadrature even where closed forms apply (one sphere, box or cone
-    /// frustum, or a union of them lying apart).
+    /// frustum, a union of them lying apart, or booleans of axis-aligned boxes).
     #[arg(long)]
     quadrature: bool,
     /// Print nothing on standard error but errors.
@@ -311,7 +311,10 @@ fn volume(args: &VolumeArgs) -> ExitCode {
     let start = std::time::Instant::now();
     let bar = progress_bar(args.quiet, "rays");
     let closed = (!args.quadrature)
-        .then(|| csgkit::props::closed_form(&tree))
+        .then(|| {
+            csgkit::props::closed_form(&tree)
+                .or_else(|| csgkit::props::box_cells(&tree, &|p| tracer.contains(p)))
+        })
         .flatten();
     let props = match (closed, tree.bbox().filter(|b| !b.is_empty())) {
         (Some(exact), _) => exact,
@@ -366,7 +369,7 @@ fn volume_text(p: &csgkit::props::MassProperties, seconds: f64) -> String {
     if p.closed_form_parts > 0 {
         let what = match p.closed_form_parts {
             1 => "one primitive".to_string(),
-            n => format!("{n} primitives lying apart"),
+            n => format!("{n} primitives"),
         };
         out.push_str(&format!(
             "method    closed form: {what}, no rays ({seconds:.3} s; --quadrature to integrate)\n"

@@ -2,12 +2,14 @@
 //! against the quadrature: a layer of 10,000 spheres of different radii (the sum of
 //! `4πr³/3`, which the quadrature cannot finish), placed primitives under similarities and
 //! affine maps, and the cases that must fall back to quadrature (touching or overlapping
-//! parts, an ellipsoid, a boolean other than a union).
+//! parts, an ellipsoid, a boolean other than a union); booleans of axis-aligned boxes by
+//! the cells of their coordinates (`box_cells`): the Menger sponge's volume `(20/27)³` and
+//! area `2(20/9)³ + 4(8/9)³`, coincident faces and shared faces.
 
 use std::f64::consts::PI;
 use std::path::Path;
 
-use csgkit::props::{Accuracy, MassProperties, closed_form, mass_properties};
+use csgkit::props::{Accuracy, MassProperties, box_cells, closed_form, mass_properties};
 use csgkit::trace::Tracer;
 use glam::DVec3;
 
@@ -113,4 +115,49 @@ fn touching_overlapping_or_curved_under_stretch_fall_back_to_quadrature() {
     for text in cases {
         assert!(closed_form(&lowered(text)).is_none(), "{text}");
     }
+}
+
+fn cells(text: &str) -> Option<MassProperties> {
+    let tree = lowered(text);
+    let tracer = Tracer::new(&tree).unwrap();
+    box_cells(&tree, &|p| tracer.contains(p))
+}
+
+#[test]
+fn the_menger_sponge_is_exact_by_its_cells() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/reference-models/menger3.scad");
+    let model = csgkit::lang::load_file(&path, &csgkit::lang::LoadOptions::default()).unwrap();
+    let tree = csgkit::csg::lower(&model.tree).unwrap();
+    let tracer = Tracer::new(&tree).unwrap();
+    let m = box_cells(&tree, &|p| tracer.contains(p)).expect("all boxes, axis-aligned");
+    let volume = (20.0f64 / 27.0).powi(3);
+    let area = 2.0 * (20.0f64 / 9.0).powi(3) + 4.0 * (8.0f64 / 9.0).powi(3);
+    // 19,683 cells summed: far below 1e-12 of rounding.
+    assert!(rel(m.volume, volume) < 1e-12, "{} vs {volume}", m.volume);
+    assert!(rel(m.area, area) < 1e-12, "{} vs {area}", m.area);
+    assert!((m.centroid - DVec3::splat(0.5)).length() < 1e-12);
+    assert!(m.volume_error >= (m.volume - volume).abs());
+}
+
+#[test]
+fn box_booleans_resolve_coincident_and_shared_faces() {
+    // A cube minus a box sharing its top face: volume 8 − 2, the top face opened.
+    let m = cells("difference() { cube(2); translate([0.5, 0.5, 1]) cube([1, 1, 1]); }").unwrap();
+    assert!(rel(m.volume, 7.0) < 1e-15, "{}", m.volume);
+    // 24 − 1 (the hole's mouth) + 4 walls of 1 + the floor 1.
+    assert!(rel(m.area, 24.0 - 1.0 + 4.0 + 1.0) < 1e-15, "{}", m.area);
+    // Two boxes sharing a face: one solid, no inner wall.
+    let m = cells("union() { cube(1); translate([1, 0, 0]) cube(1); }").unwrap();
+    assert!(rel(m.volume, 2.0) < 1e-15 && rel(m.area, 10.0) < 1e-15);
+    // A box minus itself: empty.
+    let m = cells("difference() { cube(1); cube(1); }").unwrap();
+    assert_eq!(m.volume, 0.0);
+    // An intersection and a scaled, moved box agree with the quadrature.
+    let text = "intersection() { translate([0.25, 0, 0]) scale([2, 1, 0.5]) cube(3); \
+                rotate([0, 0, 0]) cube([4, 2, 1]); }";
+    let (m, q) = (cells(text).unwrap(), quadrature(&lowered(text), 1e-6));
+    assert!((m.volume - q.volume).abs() <= q.volume_error + 1e-12 * m.volume);
+    // Not for rotated boxes or other primitives.
+    assert!(cells("rotate([0, 0, 30]) cube(1);").is_none());
+    assert!(cells("union() { cube(1); sphere(0.5); }").is_none());
 }

@@ -97,13 +97,16 @@ pub fn mesh_and_validate(
     })
 }
 
-/// The exact volume of the solid: its closed form where there is one, else ray-interval
-/// integration to 1e-6 relative.
+/// The exact volume of the solid: its closed form where there is one (primitives apart,
+/// booleans of axis-aligned boxes), else ray-interval integration to 1e-6 relative.
 pub fn exact_volume(tree: &csgkit::csg::LoweredTree) -> Option<f64> {
     if let Some(m) = csgkit::props::closed_form(tree) {
         return Some(m.volume);
     }
     let tracer = csgkit::trace::Tracer::new(tree).ok()?;
+    if let Some(m) = csgkit::props::box_cells(tree, &|p| tracer.contains(p)) {
+        return Some(m.volume);
+    }
     let bbox = tree.bbox()?;
     let accuracy = csgkit::props::Accuracy {
         tolerance: 1e-6,

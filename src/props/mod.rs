@@ -14,12 +14,14 @@
 //! comparison. Work in parallel (rayon) is summed in a fixed order, so the result does
 //! not depend on the thread count. Knows nothing of files, the language or rendering.
 
+mod box_cells;
 mod grid;
 mod parts;
 mod quad;
 mod rows;
 mod silhouette;
 
+pub use box_cells::box_cells;
 pub use grid::{mass_properties_at, mass_properties_grid};
 pub use parts::closed_form;
 pub use quad::Hint;
@@ -248,8 +250,8 @@ pub struct MassProperties {
     pub grid: u32,
     /// The tolerance was reached (otherwise `max_rays` stopped the refinement).
     pub converged: bool,
-    /// Primitives summed in closed form ([`closed_form`]; then no ray was traced), 0 when
-    /// integrated.
+    /// Primitives of a closed form ([`closed_form`], [`box_cells`]; then no ray was
+    /// traced), 0 when integrated.
     pub closed_form_parts: u64,
 }
 
