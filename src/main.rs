@@ -311,10 +311,7 @@ fn volume(args: &VolumeArgs) -> ExitCode {
     let start = std::time::Instant::now();
     let bar = progress_bar(args.quiet, "rays");
     let closed = (!args.quadrature)
-        .then(|| {
-            csgkit::props::closed_form(&tree)
-                .or_else(|| csgkit::props::box_cells(&tree, &|p| tracer.contains(p)))
-        })
+        .then(|| csgkit::props::closed_form_properties(&tree, &|p| tracer.contains(p)))
         .flatten();
     let props = match (closed, tree.bbox().filter(|b| !b.is_empty())) {
         (Some(exact), _) => exact,

@@ -100,11 +100,8 @@ pub fn mesh_and_validate(
 /// The exact volume of the solid: its closed form where there is one (primitives apart,
 /// booleans of axis-aligned boxes), else ray-interval integration to 1e-6 relative.
 pub fn exact_volume(tree: &csgkit::csg::LoweredTree) -> Option<f64> {
-    if let Some(m) = csgkit::props::closed_form(tree) {
-        return Some(m.volume);
-    }
     let tracer = csgkit::trace::Tracer::new(tree).ok()?;
-    if let Some(m) = csgkit::props::box_cells(tree, &|p| tracer.contains(p)) {
+    if let Some(m) = csgkit::props::closed_form_properties(tree, &|p| tracer.contains(p)) {
         return Some(m.volume);
     }
     let bbox = tree.bbox()?;

@@ -24,6 +24,16 @@ mod silhouette;
 pub use box_cells::box_cells;
 pub use grid::{mass_properties_at, mass_properties_grid};
 pub use parts::closed_form;
+
+/// The exact properties where a closed form applies: primitives lying apart
+/// ([`closed_form`]), else booleans of axis-aligned boxes ([`box_cells`], which asks
+/// `contains`, the solid's closed point membership).
+pub fn closed_form_properties(
+    tree: &crate::csg::LoweredTree,
+    contains: &(dyn Fn(DVec3) -> bool + Sync),
+) -> Option<MassProperties> {
+    closed_form(tree).or_else(|| box_cells(tree, contains))
+}
 pub use quad::Hint;
 pub use silhouette::Line;
 
