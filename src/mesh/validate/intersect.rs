@@ -32,7 +32,32 @@ fn c3(p: &P) -> Coord3D<f64> {
 /// Sign of the volume of `(a, b, c, d)`: positive when `d` is below the plane of `a, b, c`
 /// seen with `a, b, c` counter-clockwise (Shewchuk's convention).
 fn orient(a: &P, b: &P, c: &P, d: &P) -> i8 {
+    // Four points with one coordinate in common lie in a plane normal to that axis, so the
+    // volume is exactly 0. Flat faces of CAD models are mostly such planes, and on an exact
+    // zero the adaptive predicate runs to its slowest, exact stage to find it.
+    // Likewise four points whose projections along an axis are at most two points lie in
+    // a plane parallel to that axis: the quads of a mesh along a cylinder or an extrusion.
+    for k in 0..3 {
+        if a[k] == d[k] && b[k] == d[k] && c[k] == d[k] {
+            return 0;
+        }
+        if at_most_two_along(k, [a, b, c, d]) {
+            return 0;
+        }
+    }
     sign(orient3d(c3(a), c3(b), c3(c), c3(d)))
+}
+
+/// True if the points, projected along axis `k`, are at most two distinct points.
+#[inline(always)]
+fn at_most_two_along(k: usize, [a, b, c, d]: [&P; 4]) -> bool {
+    let (u, v) = ((k + 1) % 3, (k + 2) % 3);
+    let same = |x: &P, y: &P| x[u] == y[u] && x[v] == y[v];
+    if same(a, b) {
+        same(a, c) || same(a, d) || same(c, d)
+    } else {
+        (same(c, a) || same(c, b)) && (same(d, a) || same(d, b))
+    }
 }
 
 fn sign(x: f64) -> i8 {
@@ -289,5 +314,32 @@ mod tests {
             &[0.0, 0.0, 1.0]
         ));
         assert!(meet_beyond_edge(&p, &q, &[0.0, 1.0, 0.0], &[0.5, 2.0, 0.0]));
+    }
+
+    /// The shortcuts of `orient` (one shared coordinate; at most two points along an axis)
+    /// agree with the adaptive predicate, on points drawn from so few coordinate values that
+    /// both shortcuts fire often.
+    #[test]
+    fn orient_shortcuts_agree_with_the_exact_predicate() {
+        let values = [0.1, 1.0 / 3.0, 0.7, 2.5e3];
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut pick = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            values[(state >> 32) as usize % values.len()]
+        };
+        let (mut zeros, mut nonzeros) = (0, 0);
+        for _ in 0..200_000 {
+            let p: [P; 4] = std::array::from_fn(|_| [pick(), pick(), pick()]);
+            let exact = sign(orient3d(c3(&p[0]), c3(&p[1]), c3(&p[2]), c3(&p[3])));
+            assert_eq!(orient(&p[0], &p[1], &p[2], &p[3]), exact, "{p:?}");
+            if exact == 0 {
+                zeros += 1
+            } else {
+                nonzeros += 1
+            }
+        }
+        assert!(zeros > 10_000 && nonzeros > 10_000, "{zeros} {nonzeros}");
     }
 }
