@@ -18,7 +18,11 @@
 //! * an intersection narrows the span to each child's result in turn and stops at the first
 //!   empty one.
 //!
-//! [`Tracer::closest_hit`] asks the root for its first crossing only, which lets it stop
+//! [`Tracer::closest_hit`] on a difference or intersection of at most 16 leaves first
+//! sorts the leaves' crossings and classifies them by the tree's tabulated boolean function
+//! (`tree/crossings.rs`), which gives the walk's answer bit for bit wherever no two crossings tie
+//! within the merge tolerance, and leaves the ties to the walk. Otherwise it asks the root
+//! for its first crossing only, which lets it stop
 //! early (a node asked so is exact up to just past its first crossing after `t_min`):
 //!
 //! * a difference takes its subtracted children off the running result in order of their
@@ -66,8 +70,10 @@ use crate::csg::bounds::Aabb3;
 use crate::csg::lowered::{LKind, LeafId, LoweredTree, Primitive, ProfileId};
 use crate::span::Span;
 
+mod crossings;
 mod walk;
 
+use crossings::MembershipTable;
 use walk::first_crossing;
 pub(crate) use walk::{Query, Scratch, with_scratch};
 
@@ -194,6 +200,8 @@ pub struct Tracer<'t> {
     pub(crate) root: u32,
     scale: f64,
     warnings: Vec<TraceWarning>,
+    /// For trees of a few leaves: the closest hit without the walk ([`crossings`]).
+    table: Option<MembershipTable>,
 }
 
 impl<'t> Tracer<'t> {
@@ -315,6 +323,7 @@ impl<'t> Tracer<'t> {
             });
         }
         let root = tree.solid_root().map(|r| r.0).unwrap_or(NONE);
+        let table = MembershipTable::build(&nodes, &kids, root);
         Ok(Tracer {
             tree,
             nodes,
@@ -324,6 +333,7 @@ impl<'t> Tracer<'t> {
             root,
             scale,
             warnings,
+            table,
         })
     }
 
@@ -489,24 +499,40 @@ impl<'t> Tracer<'t> {
             return None;
         }
         with_scratch(|s| {
-            self.eval(self.root, t_min, t_max, true, q, s);
-            let (c, entering) = first_crossing(&s.buf, t_min)?;
-            if c.t > t_max || c.leaf == NO_LEAF {
-                return None;
+            if let Some(table) = &self.table {
+                if let Some(hit) = self.closest_by_table(table, q, t_min, t_max, s) {
+                    return hit;
+                }
+                s.buf.clear();
             }
-            let mut normal = self.world(c).normal;
-            if normal == DVec3::ZERO {
-                let d = q.ray.dir.normalize_or_zero();
-                normal = if entering { -d } else { d };
-            }
-            Some(Hit {
-                t: c.t,
-                point: q.ray.at(c.t),
-                normal,
-                leaf: c.leaf,
-                entering,
-            })
+            self.closest_by_walk(q, t_min, t_max, s)
         })
+    }
+
+    /// The closest hit from the root's list, through the walk.
+    fn closest_by_walk(&self, q: &Query, t_min: f64, t_max: f64, s: &mut Scratch) -> Option<Hit> {
+        self.eval(self.root, t_min, t_max, true, q, s);
+        let (c, entering) = first_crossing(&s.buf, t_min)?;
+        if c.t > t_max || c.leaf == NO_LEAF {
+            return None;
+        }
+        Some(self.hit(q, c, entering))
+    }
+
+    /// The hit at crossing `c` (leaf frame normal) of the query's ray.
+    fn hit(&self, q: &Query, c: Crossing, entering: bool) -> Hit {
+        let mut normal = self.world(c).normal;
+        if normal == DVec3::ZERO {
+            let d = q.ray.dir.normalize_or_zero();
+            normal = if entering { -d } else { d };
+        }
+        Hit {
+            t: c.t,
+            point: q.ray.at(c.t),
+            normal,
+            leaf: c.leaf,
+            entering,
+        }
     }
 
     /// True if the segment `(t_min, t_max)` of the ray passes through material (a shadow

@@ -34,6 +34,7 @@ pub(crate) struct Scratch {
     pub(super) acc2: Vec<Interval>,
     pub(super) order: Vec<(f64, u32)>,
     pub(super) heap: Vec<(f64, u32)>,
+    pub(super) crossings: Vec<super::crossings::LeafCrossing>,
 }
 
 pub(crate) fn with_scratch<R>(f: impl FnOnce(&mut Scratch) -> R) -> R {
