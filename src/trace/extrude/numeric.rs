@@ -119,11 +119,17 @@ fn push_unique(out: &mut SmallVec<[f64; 4]>, first: usize, r: f64) {
 
 /// The root of `f` (value, derivative) in the bracket `[a, b]` (either order) where
 /// `f(a) = fa` and `f(b)` have opposite signs: safeguarded Newton, to a few ulps.
+///
+/// Newton's step is taken while it stays inside the bracket and at least halves the step
+/// before it; otherwise the bracket is bisected (`rtsafe`, Press et al., *Numerical
+/// Recipes*, 3rd ed., §9.4). Bisecting on a fixed schedule instead threw converging
+/// iterates back to the middle of a bracket whose far end had not moved.
 pub(crate) fn refine_bracket(f: impl Fn(f64) -> (f64, f64), a: f64, b: f64, fa: f64) -> f64 {
     let (mut a, mut b) = (a, b);
     let neg_a = fa < 0.0;
     let mut x = 0.5 * (a + b);
-    for it in 0..200 {
+    let mut step_before = (b - a).abs();
+    for _ in 0..200 {
         let (fx, dfx) = f(x);
         if fx == 0.0 || !fx.is_finite() {
             return x;
@@ -135,9 +141,11 @@ pub(crate) fn refine_bracket(f: impl Fn(f64) -> (f64, f64), a: f64, b: f64, fa: 
         }
         let (lo, hi) = (a.min(b), a.max(b));
         let mut nx = x - fx / dfx;
-        if it % 4 == 3 || !(nx > lo && nx < hi) {
+        let slow = (2.0 * fx).abs() > (step_before * dfx).abs();
+        if slow || !(nx > lo && nx < hi) {
             nx = 0.5 * (lo + hi);
         }
+        step_before = (nx - x).abs();
         let tiny = 4.0 * f64::EPSILON * lo.abs().max(hi.abs()) + f64::MIN_POSITIVE;
         if (nx - x).abs() <= tiny || hi - lo <= tiny {
             return nx;
