@@ -34,8 +34,32 @@ pub struct MeshArgs {
 /// A mesh made, validated and measured (shared with `csgkit study mesh`).
 pub struct Meshed {
     pub output: MeshOutput,
+    /// Every attempt's meshing and validation (more than one when the grid was refined).
     pub seconds: f64,
     pub report: csgkit::mesh::validate::MeshReport,
+    /// The tolerance asked for, when the grid had to be refined below it.
+    pub refined_from: Option<f64>,
+}
+
+/// A grid with fewer cells than this along the model's longest side is refined (its
+/// tolerance halved until it has that many) when it finds no surface or makes a mesh that
+/// fails validation: with features about a cell wide, dual contouring can fold the surface
+/// through itself, and samples a cell apart can step over a whole solid. A finer grid only
+/// lowers the error, so the tolerance asked for still holds. Finer grids that fail are
+/// reported as the bug they are.
+const COARSE_CELLS: f64 = 64.0;
+/// A finer grid that fails validation where it also crosses features thinner than a cell
+/// is refined too, at most this many times (the grid is then too coarse for those
+/// features, whatever the model's size).
+const MAX_THIN_REFINES: usize = 3;
+/// No grid has fewer cells than this along the model's longest side: coarser ones sample
+/// the model at a handful of points and give nothing resembling it.
+const MIN_CELLS: f64 = 8.0;
+
+/// Why one attempt gave no printable mesh.
+enum Attempt {
+    Failed(MeshError),
+    Invalid(Box<Meshed>),
 }
 
 /// Meshes and validates; prints the error and returns the exit code on failure.
@@ -46,6 +70,90 @@ pub fn mesh_and_validate(
     simplify: bool,
     quiet: bool,
 ) -> Result<Meshed, ExitCode> {
+    let start = std::time::Instant::now();
+    let longest = tree.bbox().map_or(0.0, |b| b.size().max_element());
+    let mut tol = tolerance;
+    // The first coarse grid's failure, said once the refined grid is known.
+    let mut first_failure: Option<(f64, String)> = None;
+    let mut thin_refines = 0;
+    if let Some(t) = tol
+        && longest / t < MIN_CELLS
+    {
+        first_failure = Some((t, format!("is coarser than {MIN_CELLS} cells")));
+        tol = Some(longest / MIN_CELLS);
+    }
+    let say_refined = |first: &Option<(f64, String)>, now: Option<f64>| {
+        if let (Some((t, why)), Some(now), false) = (first, now, quiet) {
+            eprintln!(
+                "warning: at tolerance {} the grid ({:.0} cells along the longest side) {why}; refined to tolerance {}",
+                crate::g(*t),
+                (longest / t).ceil(),
+                crate::g(now)
+            );
+        }
+    };
+    loop {
+        let attempt = mesh_once(tree, tol, simplify, quiet);
+        let coarse = tol.is_some_and(|t| longest / t < COARSE_CELLS);
+        let why = match attempt {
+            Ok(mut m) => {
+                say_refined(&first_failure, tol);
+                m.seconds = start.elapsed().as_secs_f64();
+                m.refined_from = first_failure.map(|f| f.0);
+                warn_thin_features(&m.output, quiet);
+                return Ok(m);
+            }
+            Err(Attempt::Failed(MeshError::Empty)) if coarse => "found no surface".to_string(),
+            Err(Attempt::Failed(MeshError::OnlyThinFeatures { count, .. })) if coarse => {
+                format!("found only {count} features thinner than a cell")
+            }
+            Err(Attempt::Invalid(m))
+                if coarse
+                    || (m.output.thin_features.count > 0 && thin_refines < MAX_THIN_REFINES) =>
+            {
+                thin_refines += usize::from(!coarse);
+                format!(
+                    "made a mesh that fails validation ({} self-intersecting triangle pairs, {} open edges; {} grid edges cross features thinner than a cell)",
+                    m.report.self_intersections.len(),
+                    m.report.open_edges.len(),
+                    m.output.thin_features.count
+                )
+            }
+            Err(Attempt::Failed(MeshError::Trace(csgkit::trace::TraceError::Polyhedron {
+                span,
+                error,
+                ..
+            }))) => {
+                crate::report_error(model, &error.to_string(), span, None);
+                return Err(ExitCode::from(1));
+            }
+            Err(Attempt::Failed(e)) => {
+                say_refined(&first_failure, tol);
+                eprintln!("error: {e}");
+                return Err(ExitCode::from(1));
+            }
+            Err(Attempt::Invalid(m)) => {
+                say_refined(&first_failure, tol);
+                eprintln!(
+                    "error: the mesh failed validation; this is a bug in csgkit's mesher, please report it with the model.\n{}",
+                    m.report
+                );
+                return Err(ExitCode::from(3));
+            }
+        };
+        let t = tol.expect("coarse grids have a tolerance");
+        first_failure.get_or_insert((t, why));
+        tol = Some(t / 2.0);
+    }
+}
+
+/// One mesh at one tolerance, validated.
+fn mesh_once(
+    tree: &csgkit::csg::LoweredTree,
+    tolerance: Option<f64>,
+    simplify: bool,
+    quiet: bool,
+) -> Result<Meshed, Attempt> {
     let options = MeshOptions {
         tolerance,
         simplify,
@@ -55,30 +163,26 @@ pub fn mesh_and_validate(
     let start = std::time::Instant::now();
     let result = mesh_solid_with_progress(tree, &options, &|_, n| bar.set_position(n));
     bar.finish_and_clear();
-    let output = match result {
-        Ok(o) => o,
-        Err(MeshError::Trace(csgkit::trace::TraceError::Polyhedron { span, error, .. })) => {
-            crate::report_error(model, &error.to_string(), span, None);
-            return Err(ExitCode::from(1));
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            return Err(ExitCode::from(1));
-        }
-    };
+    let output = result.map_err(Attempt::Failed)?;
     // Simplification validates its result (to repair what it broke); reuse that.
     let report = match &output.validation {
         Some(r) => r.clone(),
         None => validate(&output.mesh),
     };
-    // Meshing and validation: the time until the mesh is known to be printable.
-    let seconds = start.elapsed().as_secs_f64();
-    if !report.is_printable() {
-        eprintln!(
-            "error: the mesh failed validation; this is a bug in csgkit's mesher, please report it with the model.\n{report}"
-        );
-        return Err(ExitCode::from(3));
+    let meshed = Meshed {
+        output,
+        // Meshing and validation: the time until the mesh is known to be printable.
+        seconds: start.elapsed().as_secs_f64(),
+        report,
+        refined_from: None,
+    };
+    if !meshed.report.is_printable() {
+        return Err(Attempt::Invalid(Box::new(meshed)));
     }
+    Ok(meshed)
+}
+
+fn warn_thin_features(output: &MeshOutput, quiet: bool) {
     if !quiet && output.thin_features.count > 0 {
         let (at, width) = output.thin_features.examples[0];
         eprintln!(
@@ -90,11 +194,6 @@ pub fn mesh_and_validate(
             crate::g(at[2])
         );
     }
-    Ok(Meshed {
-        output,
-        seconds,
-        report,
-    })
 }
 
 /// The exact volume of the solid: its closed form where there is one (primitives apart,
@@ -171,6 +270,7 @@ fn json(m: &Meshed, exact: Option<f64>) -> String {
         "vertices": o.mesh.positions.len(),
         "seconds": m.seconds,
         "tolerance": o.tolerance,
+        "tolerance_requested": m.refined_from.unwrap_or(o.tolerance),
         "cell_size": o.cell_size,
         "cells_sampled": o.cells_sampled,
         "surface_chunks": o.surface_chunks,
@@ -212,6 +312,12 @@ fn text(m: &Meshed, exact: Option<f64>, path: &std::path::Path) -> String {
         o.grid_cells[2],
         o.cells_sampled
     ));
+    if let Some(t) = m.refined_from {
+        s.push_str(&format!(
+            "           refined from {} (that grid was too coarse for the model)\n",
+            g(t)
+        ));
+    }
     match (exact, relative_error(volume, exact)) {
         (Some(e), Some(r)) => s.push_str(&format!(
             "volume     {} (exact {}, relative error {:.2e})\n",
