@@ -95,7 +95,8 @@ fn mesh(args: &StudyMeshArgs) -> ExitCode {
         };
         let v = m.output.mesh.signed_volume();
         rows.push(Row {
-            tolerance: t,
+            // The tolerance meshed at (finer than `t` where the grid had to be refined).
+            tolerance: m.output.tolerance,
             cells: m.output.cells_sampled,
             triangles: m.output.mesh.triangle_count(),
             grid_triangles: m
