@@ -120,7 +120,10 @@ def csgkit_once(csgkit, model, tolerance, simplify, exact, tmp):
     if p.returncode != 0:
         return ("error: " + p.stderr.strip().splitlines()[-1]) if p.stderr.strip() else "error"
     r = json.loads(p.stdout)
-    return r["seconds"], r["triangles"], r["mesh_volume"] / exact - 1.0, tolerance
+    # A grid too coarse for the model is refined (csgkit mesh says so): that run is not
+    # at this tolerance, and the search must not go coarser through it.
+    refined = r["tolerance"] != r.get("tolerance_requested", r["tolerance"])
+    return r["seconds"], r["triangles"], r["mesh_volume"] / exact - 1.0, tolerance, refined
 
 
 def csgkit_search(csgkit, model, diagonal, simplify, exact, error, tmp, runs=6):
@@ -129,7 +132,8 @@ def csgkit_search(csgkit, model, diagonal, simplify, exact, error, tmp, runs=6):
     Starts at 1/500 of the diagonal, then grows the tolerance while the error stays within the
     aim and shrinks it while it does not; each step follows the error's growth with the
     tolerance (squared on smooth parts, linear at edges), by a factor between 1.25 and 3.
-    Returns the passing run with the largest tolerance, else the last run.
+    Returns the passing run with the largest tolerance, else the last run. A run whose grid
+    csgkit refined (too coarse for the model) counts as beyond the aim.
     """
     tolerance = diagonal / 500
     best, last = None, None
@@ -137,8 +141,13 @@ def csgkit_search(csgkit, model, diagonal, simplify, exact, error, tmp, runs=6):
         r = csgkit_once(csgkit, model, tolerance, simplify, exact, tmp)
         if isinstance(r, str):
             return best or r
+        refined = r[4]
+        r = r[:4]
         last = r
         rel = max(abs(r[2]), 1e-12)
+        if refined:
+            # Treated as beyond the aim: back off towards the last pass.
+            rel = 4 * error
         if rel <= error:
             if best is None or r[3] > best[3]:
                 best = r
