@@ -180,11 +180,34 @@ fn strictly_one_side(t: &[P; 3], u: &[P; 3]) -> bool {
 /// True if two closed triangles with no corner in common share a point.
 pub fn triangles_meet(t: &[P; 3], u: &[P; 3]) -> bool {
     // Most candidate pairs (boxes meet, triangles do not) end here, after 3 or 6 signs.
-    if strictly_one_side(t, u) || strictly_one_side(u, t) {
+    let s = u.map(|p| orient(&t[0], &t[1], &t[2], &p));
+    if (s[0] == s[1] && s[1] == s[2]) && s[0] != 0 {
+        return false;
+    }
+    if s == [0; 3] {
+        return coplanar_triangles_meet(t, u);
+    }
+    if strictly_one_side(u, t) {
         return false;
     }
     (0..3).any(|k| segment_meets_triangle(&t[k], &t[(k + 1) % 3], u))
         || (0..3).any(|k| segment_meets_triangle(&u[k], &u[(k + 1) % 3], t))
+}
+
+/// Two coplanar closed triangles share a point unless the line of an edge of one has the
+/// other strictly on its outer side (separating lines of convex polygons: one parallel to
+/// an edge always exists). A few signs where the general test takes dozens: the flat faces
+/// of a mesh give many such pairs.
+fn coplanar_triangles_meet(t: &[P; 3], u: &[P; 3]) -> bool {
+    let pl = Plane2::for_triangle(t);
+    let outside = |tri: &[P; 3], other: &[P; 3]| {
+        let s = pl.orient(&tri[0], &tri[1], &tri[2]);
+        (0..3).any(|k| {
+            let (a, b) = (&tri[k], &tri[(k + 1) % 3]);
+            other.iter().all(|x| pl.orient(a, b, x) * s < 0)
+        })
+    };
+    !outside(t, u) && !outside(u, t)
 }
 
 /// Triangles `(p, a, b)` and `(p, c, d)` share exactly the corner `p`: true if they meet
@@ -195,11 +218,23 @@ pub fn meet_beyond_corner(p: &P, a: &P, b: &P, c: &P, d: &P) -> bool {
     // Most pairs of a mesh end here, after two signs: if `a` and `b` lie strictly on one
     // side of u's plane, every point of `t` but `p` does, so the triangles meet only at `p`
     // (and the same with the roles swapped).
-    let strictly_beside = |x: &P, y: &P, o: &[P; 3]| {
-        orient(&o[0], &o[1], &o[2], x) * orient(&o[0], &o[1], &o[2], y) > 0
-    };
-    if strictly_beside(a, b, &u) || strictly_beside(c, d, &t) {
+    let (sa, sb) = (orient(p, c, d, a), orient(p, c, d, b));
+    if sa * sb > 0 {
         return false;
+    }
+    let (sc, sd) = (orient(p, a, b, c), orient(p, a, b, d));
+    if sc * sd > 0 {
+        return false;
+    }
+    // Coplanar (the flat faces of most CAD meshes): near p each triangle covers its closed
+    // angle at p and nothing else, so they meet beyond p exactly when those angles (each
+    // below π) overlap, that is when a side of one lies in the other's angle.
+    if sc == 0 && sd == 0 {
+        let pl = Plane2::for_triangle(&t);
+        return pl.ray_in_wedge(p, a, b, c)
+            || pl.ray_in_wedge(p, a, b, d)
+            || pl.ray_in_wedge(p, c, d, a)
+            || pl.ray_in_wedge(p, c, d, b);
     }
     if segment_meets_triangle(a, b, &u) || segment_meets_triangle(c, d, &t) {
         return true;
@@ -341,5 +376,81 @@ mod tests {
             }
         }
         assert!(zeros > 10_000 && nonzeros > 10_000, "{zeros} {nonzeros}");
+    }
+
+    /// The coplanar branch of `meet_beyond_corner` (angles at the shared corner) against
+    /// the general one it replaced (segments against triangles, then edges in the other's
+    /// plane), on lattice points of a tilted plane, where sides often meet in a ray.
+    #[test]
+    fn coplanar_corners_agree_with_the_general_test() {
+        fn general(p: &P, a: &P, b: &P, c: &P, d: &P) -> bool {
+            let (t, u) = ([*p, *a, *b], [*p, *c, *d]);
+            if segment_meets_triangle(a, b, &u) || segment_meets_triangle(c, d, &t) {
+                return true;
+            }
+            let enters = |x: &P, other: &[P; 3], q: &P, r: &P| {
+                orient(&other[0], &other[1], &other[2], x) == 0
+                    && Plane2::for_triangle(other).ray_in_wedge(p, q, r, x)
+            };
+            enters(a, &u, c, d) || enters(b, &u, c, d) || enters(c, &t, a, b) || enters(d, &t, a, b)
+        }
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut int = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 40) as i64 % 7 - 3
+        };
+        // The plane spanned by (1, 0, 2) and (0, 1, -3) through the origin.
+        let at = |i: i64, j: i64| [i as f64, j as f64, (2 * i - 3 * j) as f64];
+        let p = at(0, 0);
+        let (mut meet, mut apart) = (0, 0);
+        for _ in 0..50_000 {
+            let q: [P; 4] = std::array::from_fn(|_| at(int(), int()));
+            let area = |x: &P, y: &P| (x[0] * y[1] - x[1] * y[0]) != 0.0;
+            // Triangles of a mesh, sharing the corner p only.
+            let shared = q[..2].iter().any(|x| q[2..].contains(x));
+            if !area(&q[0], &q[1]) || !area(&q[2], &q[3]) || q.contains(&p) || shared {
+                continue;
+            }
+            let got = meet_beyond_corner(&p, &q[0], &q[1], &q[2], &q[3]);
+            assert_eq!(got, general(&p, &q[0], &q[1], &q[2], &q[3]), "{q:?}");
+            if got { meet += 1 } else { apart += 1 }
+        }
+        assert!(meet > 1000 && apart > 1000, "{meet} {apart}");
+    }
+
+    /// The coplanar branch of `triangles_meet` against the edge-by-edge test it replaced,
+    /// on lattice triangles of a tilted plane (many touch at a vertex or along an edge).
+    #[test]
+    fn coplanar_triangles_agree_with_the_edge_test() {
+        fn general(t: &[P; 3], u: &[P; 3]) -> bool {
+            (0..3).any(|k| segment_meets_triangle(&t[k], &t[(k + 1) % 3], u))
+                || (0..3).any(|k| segment_meets_triangle(&u[k], &u[(k + 1) % 3], t))
+        }
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut int = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 40) as i64 % 5 - 2
+        };
+        let at = |i: i64, j: i64| [i as f64, j as f64, (3 * i - 2 * j) as f64];
+        let (mut meet, mut apart) = (0, 0);
+        for _ in 0..50_000 {
+            let q: [P; 6] = std::array::from_fn(|_| at(int(), int()));
+            let (t, u) = ([q[0], q[1], q[2]], [q[3], q[4], q[5]]);
+            let area = |x: &[P; 3]| {
+                (x[1][0] - x[0][0]) * (x[2][1] - x[0][1])
+                    != (x[1][1] - x[0][1]) * (x[2][0] - x[0][0])
+            };
+            if !area(&t) || !area(&u) || t.iter().any(|x| u.contains(x)) {
+                continue;
+            }
+            let got = triangles_meet(&t, &u);
+            assert_eq!(got, general(&t, &u), "{t:?} {u:?}");
+            if got { meet += 1 } else { apart += 1 }
+        }
+        assert!(meet > 1000 && apart > 1000, "{meet} {apart}");
     }
 }
