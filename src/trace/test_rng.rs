@@ -1,6 +1,6 @@
 //! A deterministic random source for the unit tests of the tracer (SplitMix64, no
-//! dependency). The integration tests have their own in `tests/trace_common`, which unit
-//! tests cannot reach.
+//! dependency), and the lowered tree of a source text. The integration tests have their
+//! own in `tests/trace_common`, which unit tests cannot reach.
 
 use glam::DVec3;
 
@@ -42,4 +42,15 @@ impl Rng {
             self.range(min.z, max.z),
         )
     }
+}
+
+/// The lowered tree of an OpenSCAD source text (which must load).
+pub(crate) fn lowered(src: &str) -> crate::csg::lowered::LoweredTree {
+    let model = crate::lang::load_source(
+        std::path::Path::new("test.scad"),
+        src.to_string(),
+        &crate::lang::LoadOptions::default(),
+    );
+    assert!(!model.failed, "model failed: {:?}", model.errors().next());
+    crate::csg::lower(&model.tree).expect("lowering")
 }

@@ -266,6 +266,14 @@ pub fn meet_beyond_edge(p: &P, q: &P, a: &P, b: &P) -> bool {
 mod tests {
     use super::*;
 
+    /// Marsaglia's xorshift64: the next state (and value).
+    fn xorshift(state: &mut u64) -> u64 {
+        *state ^= *state << 13;
+        *state ^= *state >> 7;
+        *state ^= *state << 17;
+        *state
+    }
+
     const T: [P; 3] = [[0.0, 0.0, 0.0], [4.0, 0.0, 0.0], [0.0, 4.0, 0.0]];
 
     #[test]
@@ -359,9 +367,7 @@ mod tests {
         let values = [0.1, 1.0 / 3.0, 0.7, 2.5e3];
         let mut state = 0x2545_f491_4f6c_dd1du64;
         let mut pick = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
+            xorshift(&mut state);
             values[(state >> 32) as usize % values.len()]
         };
         let (mut zeros, mut nonzeros) = (0, 0);
@@ -396,9 +402,7 @@ mod tests {
         }
         let mut state = 0x9e37_79b9_7f4a_7c15u64;
         let mut int = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
+            xorshift(&mut state);
             (state >> 40) as i64 % 7 - 3
         };
         // The plane spanned by (1, 0, 2) and (0, 1, -3) through the origin.
@@ -430,9 +434,7 @@ mod tests {
         }
         let mut state = 0x2545_f491_4f6c_dd1du64;
         let mut int = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
+            xorshift(&mut state);
             (state >> 40) as i64 % 5 - 2
         };
         let at = |i: i64, j: i64| [i as f64, j as f64, (3 * i - 2 * j) as f64];

@@ -2,24 +2,11 @@
 //! against their derivation from the operations, and the hits of both on random rays, on
 //! the benchmark views and on models built of exact ties.
 
-use std::path::Path;
-
 use super::*;
 use crate::bench::{MODELS, OrthoView, ViewDirection};
 use crate::csg::lowered::LoweredTree;
-use crate::lang::{LoadOptions, load_source};
 use crate::trace::merge_tolerance;
-use crate::trace::test_rng::Rng;
-
-fn lowered(src: &str) -> LoweredTree {
-    let model = load_source(
-        Path::new("test.scad"),
-        src.to_string(),
-        &LoadOptions::default(),
-    );
-    assert!(!model.failed, "model failed: {:?}", model.errors().next());
-    crate::csg::lower(&model.tree).expect("lowering")
-}
+use crate::trace::test_rng::{Rng, lowered};
 
 /// The cells a table can reach, derived from the operation alone: against a Miss the other
 /// operand's crossings are the node's (return them) or the node is empty (a miss);

@@ -306,25 +306,11 @@ fn sort_crossings(c: &mut [LeafCrossing]) {
 
 #[cfg(test)]
 mod tests {
-    use std::path::Path;
-
     use glam::DVec3;
 
     use super::super::{Ray, with_scratch};
     use super::*;
-    use crate::csg::lowered::LoweredTree;
-    use crate::lang::{LoadOptions, load_source};
-    use crate::trace::test_rng::Rng;
-
-    fn lowered(src: &str) -> LoweredTree {
-        let model = load_source(
-            Path::new("test.scad"),
-            src.to_string(),
-            &LoadOptions::default(),
-        );
-        assert!(!model.failed, "model failed: {:?}", model.errors().next());
-        crate::csg::lower(&model.tree).expect("lowering")
-    }
+    use crate::trace::test_rng::{Rng, lowered};
 
     /// Rays answered by the table, and rays it left to the walk.
     #[derive(Debug, Default)]
