@@ -71,12 +71,18 @@ pub fn mesh_and_validate(
     quiet: bool,
 ) -> Result<Meshed, ExitCode> {
     let start = std::time::Instant::now();
-    let longest = tree.bbox().map_or(0.0, |b| b.size().max_element());
+    // Zero for a model without a box (empty, or 2D): nothing to refine.
+    let longest = tree
+        .bbox()
+        .map(|b| b.size().max_element())
+        .filter(|l| *l > 0.0 && l.is_finite())
+        .unwrap_or(0.0);
     let mut tol = tolerance;
     // The first coarse grid's failure, said once the refined grid is known.
     let mut first_failure: Option<(f64, String)> = None;
     let mut thin_refines = 0;
     if let Some(t) = tol
+        && longest > 0.0
         && longest / t < MIN_CELLS
     {
         first_failure = Some((t, format!("is coarser than {MIN_CELLS} cells")));
@@ -94,7 +100,7 @@ pub fn mesh_and_validate(
     };
     loop {
         let attempt = mesh_once(tree, tol, simplify, quiet);
-        let coarse = tol.is_some_and(|t| longest / t < COARSE_CELLS);
+        let coarse = longest > 0.0 && tol.is_some_and(|t| longest / t < COARSE_CELLS);
         let why = match attempt {
             Ok(mut m) => {
                 say_refined(&first_failure, tol);

@@ -70,10 +70,14 @@ impl MembershipTable {
         if seen.len() != leaves.len() {
             return None;
         }
+        let mut bit_of_node = vec![NONE; nodes.len()];
+        for (k, l) in leaves.iter().enumerate() {
+            bit_of_node[l.1 as usize] = k as u32;
+        }
         let states = 1usize << leaves.len();
         let mut bits = vec![0u64; states.div_ceil(64)];
         for state in 0..states {
-            if contains(nodes, kids, &leaves, root, state as u32) {
+            if contains(nodes, kids, &bit_of_node, root, state as u32) {
                 bits[state >> 6] |= 1 << (state & 63);
             }
         }
@@ -113,16 +117,14 @@ fn collect_leaves(
     })
 }
 
-/// Is a point inside exactly the leaves of `state` inside node `id`?
-fn contains(nodes: &[FNode], kids: &[u32], leaves: &[(u32, u32)], id: u32, state: u32) -> bool {
+/// Is a point inside exactly the leaves of `state` inside node `id`? (`bit_of_node`: each
+/// leaf node's bit.)
+fn contains(nodes: &[FNode], kids: &[u32], bit_of_node: &[u32], id: u32, state: u32) -> bool {
     let n = &nodes[id as usize];
     let children = &kids[n.first as usize..(n.first + n.count) as usize];
-    let inside = |c: &u32| contains(nodes, kids, leaves, *c, state);
+    let inside = |c: &u32| contains(nodes, kids, bit_of_node, *c, state);
     match n.kind {
-        Kind::Leaf(_) => {
-            let k = leaves.iter().position(|l| l.1 == id).expect("collected");
-            (state >> k) & 1 != 0
-        }
+        Kind::Leaf(_) => (state >> bit_of_node[id as usize]) & 1 != 0,
         Kind::Union => children.iter().any(inside),
         Kind::Intersection => children.iter().all(inside),
         Kind::Difference => {
