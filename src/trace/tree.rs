@@ -55,7 +55,7 @@
 // `!(x > y)` is deliberate throughout: it is true for NaN, which must be rejected.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use glam::{DAffine3, DMat3, DVec2, DVec3};
+use glam::{DAffine3, DMat3, DVec3};
 use thiserror::Error;
 
 use super::boolean::merge_tolerance;
@@ -67,7 +67,7 @@ use super::polyhedron::{Polyhedron, PolyhedronError, PolyhedronWarning};
 use super::sphere::Sphere;
 use crate::accel::{Bvh, SlabRay};
 use crate::csg::bounds::Aabb3;
-use crate::csg::lowered::{LKind, LeafId, LoweredTree, Primitive, ProfileId};
+use crate::csg::lowered::{LKind, LeafId, LoweredTree, Primitive};
 use crate::span::Span;
 
 mod crossings;
@@ -170,15 +170,12 @@ enum Shape {
     Cuboid(Cuboid),
     Cylinder(Cylinder),
     Polyhedron(Box<Polyhedron>),
-    Linear {
-        height: f64,
-        twist: f64,
-        scale: DVec2,
-        profile: ProfileId,
-    },
-    Rotate {
-        angle: f64,
-        profile: ProfileId,
+    /// A `linear_extrude` or `rotate_extrude`, prepared once (its profile's edges, bounds
+    /// and face rule): with the leaf's normal matrix for rays, with the identity for points,
+    /// as the per-call functions of [`extrude`] prepare them.
+    Extrusion {
+        rays: Box<extrude::PreparedExtrusion>,
+        points: Box<extrude::PreparedExtrusion>,
     },
 }
 
@@ -224,46 +221,43 @@ impl<'t> Tracer<'t> {
         let mut leaves = Vec::with_capacity(tree.leaves.len());
         for (i, leaf) in tree.leaves.iter().enumerate() {
             let nm = leaf.normal_matrix();
-            let shape =
-                match &leaf.primitive {
-                    Primitive::Sphere { r } => Shape::Sphere(Sphere::new(*r)),
-                    Primitive::Box { size } => Shape::Cuboid(Cuboid::new(*size, &nm)),
-                    Primitive::Cylinder { h, r1, r2 } => {
-                        Shape::Cylinder(Cylinder::new(*h, *r1, *r2, &nm))
-                    }
-                    Primitive::Polyhedron { points, faces } => {
-                        let report = super::polyhedron::validate_polyhedron(points, faces)
-                            .map_err(|error| TraceError::Polyhedron {
+            let shape = match &leaf.primitive {
+                Primitive::Sphere { r } => Shape::Sphere(Sphere::new(*r)),
+                Primitive::Box { size } => Shape::Cuboid(Cuboid::new(*size, &nm)),
+                Primitive::Cylinder { h, r1, r2 } => {
+                    Shape::Cylinder(Cylinder::new(*h, *r1, *r2, &nm))
+                }
+                Primitive::Polyhedron { points, faces } => {
+                    let report =
+                        super::polyhedron::validate_polyhedron(points, faces).map_err(|error| {
+                            TraceError::Polyhedron {
                                 leaf: LeafId(i as u32),
                                 span: leaf.span,
                                 error,
-                            })?;
-                        for w in &report.warnings {
-                            warnings.push(TraceWarning {
-                                leaf: LeafId(i as u32),
-                                span: leaf.span,
-                                warning: w.clone(),
-                            });
-                        }
-                        Shape::Polyhedron(Box::new(Polyhedron::new(points, &report)))
+                            }
+                        })?;
+                    for w in &report.warnings {
+                        warnings.push(TraceWarning {
+                            leaf: LeafId(i as u32),
+                            span: leaf.span,
+                            warning: w.clone(),
+                        });
                     }
-                    Primitive::LinearExtrude {
-                        height,
-                        twist,
-                        scale,
-                        profile,
-                        ..
-                    } => Shape::Linear {
-                        height: *height,
-                        twist: *twist,
-                        scale: *scale,
-                        profile: *profile,
-                    },
-                    Primitive::RotateExtrude { angle, profile } => Shape::Rotate {
-                        angle: *angle,
-                        profile: *profile,
-                    },
-                };
+                    Shape::Polyhedron(Box::new(Polyhedron::new(points, &report)))
+                }
+                Primitive::LinearExtrude { .. } | Primitive::RotateExtrude { .. } => {
+                    let prepared = |m: &DMat3| {
+                        Box::new(
+                            extrude::PreparedExtrusion::from_primitive(tree, &leaf.primitive, m)
+                                .expect("an extrusion"),
+                        )
+                    };
+                    Shape::Extrusion {
+                        rays: prepared(&nm),
+                        points: prepared(&DMat3::IDENTITY),
+                    }
+                }
+            };
             leaves.push(LeafData {
                 local_from_world: leaf.local_from_world,
                 normal_matrix: nm,
@@ -355,7 +349,7 @@ impl<'t> Tracer<'t> {
         match &self.leaves[l as usize].shape {
             Shape::Sphere(_) | Shape::Cuboid(_) | Shape::Cylinder(_) => true,
             Shape::Polyhedron(p) => p.convex_planes().is_some(),
-            Shape::Linear { .. } | Shape::Rotate { .. } => false,
+            Shape::Extrusion { .. } => false,
         }
     }
 
@@ -633,15 +627,7 @@ impl<'t> Tracer<'t> {
             Shape::Cuboid(c) => c.contains(q),
             Shape::Cylinder(c) => c.contains(q),
             Shape::Polyhedron(ph) => ph.contains(q),
-            Shape::Linear {
-                height,
-                twist,
-                scale,
-                profile,
-            } => extrude::linear_extrude_contains(self.tree, *height, *twist, *scale, *profile, q),
-            Shape::Rotate { angle, profile } => {
-                extrude::rotate_extrude_contains(self.tree, *angle, *profile, q)
-            }
+            Shape::Extrusion { points, .. } => points.contains(q),
         }
     }
 }

@@ -6,7 +6,6 @@
 use std::cell::RefCell;
 
 use super::super::boolean::{self, Event, Op, Run};
-use super::super::extrude;
 use super::super::interval::{Crossing, Interval, Intervals, Ray};
 use super::super::polyhedron::PolyEvent;
 use super::{FNode, Kind, NONE, Shape, Tracer};
@@ -119,41 +118,16 @@ impl<'t> Tracer<'t> {
         );
         let id = LeafId(l);
         let start = s.buf.len();
-        // Quadrics, boxes and polyhedra write straight into the stack; the others into
+        // Quadrics, boxes and polyhedra write straight into the stack; extrusions into
         // `s.leaf`.
         match &leaf.shape {
             Shape::Sphere(x) => x.ray_intervals_into(&local, id, &mut s.buf),
             Shape::Cuboid(x) => x.ray_intervals_into(&local, id, &mut s.buf),
             Shape::Cylinder(x) => x.ray_intervals_into(&local, id, &mut s.buf),
             Shape::Polyhedron(x) => x.ray_intervals_with(&local, id, &mut s.buf, &mut s.poly),
-            _ => {
+            Shape::Extrusion { rays, .. } => {
                 s.leaf.clear();
-                match &leaf.shape {
-                    Shape::Linear {
-                        height,
-                        twist,
-                        scale,
-                        profile,
-                    } => extrude::linear_extrude_intervals(
-                        self.tree,
-                        *height,
-                        *twist,
-                        *scale,
-                        *profile,
-                        &local,
-                        id,
-                        &mut s.leaf,
-                    ),
-                    Shape::Rotate { angle, profile } => extrude::rotate_extrude_intervals(
-                        self.tree,
-                        *angle,
-                        *profile,
-                        &local,
-                        id,
-                        &mut s.leaf,
-                    ),
-                    _ => unreachable!("handled above"),
-                }
+                rays.ray_intervals(&local, id, &mut s.leaf);
                 s.buf.extend_from_slice(&s.leaf);
             }
         }
