@@ -5,6 +5,7 @@ use mesh_support::*;
 
 use csgkit::mesh::validate::validate;
 use csgkit::mesh::{MeshError, MeshOptions, mesh_solid};
+use glam::DVec3;
 
 fn printable(text: &str, h: f64) -> (csgkit::mesh::MeshOutput, csgkit::mesh::validate::MeshReport) {
     let out = mesh(text, h);
@@ -37,10 +38,12 @@ fn boxes_touching_along_an_edge_are_two_shells_sharing_no_vertex() {
     let (out, report) = printable("union() { cube(1); translate([1,1,0]) cube(1); }", 0.02);
     assert_eq!(report.shells, 2);
     assert_eq!(shells(&out.mesh), 2);
-    // The vertices moved apart by 1e-5·h (see refine::separate_sheets) cost at most that
-    // much volume along the touching edge.
-    assert!((out.mesh.signed_volume() - 2.0).abs() <= 1e-5 * 0.02 * 0.02 * 4.0 + 1e-9);
-    assert!(out.deviation.unwrap().max <= 2e-5 * 0.02);
+    // The vertices moved apart by 1e-5·h, or a few f32 units in the last place where that
+    // is more (see refine::separate_sheets), cost at most that much volume along the
+    // touching edge, and that much deviation plus their rounding to f32.
+    let step = (1e-5 * 0.02f64).max(csgkit::mesh::storable_step(DVec3::splat(2.0)));
+    assert!((out.mesh.signed_volume() - 2.0).abs() <= step * 0.02 * 4.0 + 1e-9);
+    assert!(out.deviation.unwrap().max <= 2.0 * step);
 }
 
 #[test]
@@ -145,13 +148,16 @@ fn extreme_scales_behave_the_same() {
                 assert!(dv <= 2.0 * area * budget, "scale {s}: {dv}");
                 assert!(dev <= budget * (1.0 + 1e-6), "scale {s}: {dev}");
             } else {
+                // The same vertices, scaled, up to their rounding to f32 (what STL stores):
+                // at most half a unit in the last place per coordinate of the unit box.
+                let rounding = 0.5 * f32::EPSILON as f64 * 3f64.sqrt();
                 assert_eq!(n, n_unit, "scale {s}");
                 assert!(
-                    (v - unit.mesh.signed_volume()).abs() <= 1e-9,
+                    (v - unit.mesh.signed_volume()).abs() <= 2.0 * area * rounding,
                     "scale {s}: {v}"
                 );
                 let d_unit = unit.deviation.unwrap().max;
-                assert!((dev - d_unit).abs() <= 1e-6 * dev, "scale {s}: {dev}");
+                assert!((dev - d_unit).abs() <= 2.0 * rounding, "scale {s}: {dev}");
             }
         }
     }

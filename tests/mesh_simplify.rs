@@ -33,7 +33,8 @@ fn check_valid_within_budget(out: &MeshOutput, what: &str) -> f64 {
     assert_eq!(edge_problems(&out.mesh), (0, 0, 0), "{what}");
     let stats = out.simplified.as_ref().expect("simplified");
     assert!(!stats.fell_back, "{what}: fell back to the grid mesh");
-    let floor = csgkit::mesh::simplify::BUDGET_FLOOR * out.cell_size;
+    let positions: Vec<glam::DVec3> = out.mesh.positions.iter().map(|&p| p.into()).collect();
+    let floor = csgkit::mesh::simplify::budget_floor(&positions, out.cell_size);
     assert_eq!(
         stats.base_budget,
         stats.deviation_before.max.max(floor),
@@ -220,7 +221,10 @@ fn mesh_bytes_do_not_depend_on_the_thread_count() {
 fn simplification_can_be_turned_off() {
     let on = mesh_with("cube(1);", 0.1, true);
     let off = mesh_with("cube(1);", 0.1, false);
-    assert!(off.simplified.is_none() && off.validation.is_none());
+    assert!(off.simplified.is_none());
+    // The grid mesh was validated for folds (untangled) on the way: that report is given.
+    assert_eq!(off.validation, Some(validate(&off.mesh)));
+    assert_eq!(off.untangled.moved, 0);
     // The grid mesh: two triangles per surface cell.
     assert_eq!(off.mesh.triangle_count(), 6 * 10 * 10 * 2);
     assert!(on.mesh.triangle_count() < off.mesh.triangle_count() / 10);

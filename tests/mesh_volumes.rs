@@ -117,7 +117,7 @@ fn menger(level: u32) -> String {
 }
 
 #[test]
-fn menger_sponges_are_exact_to_1e_9() {
+fn menger_sponges_are_exact_but_for_the_rounding_to_f32() {
     // Level 1 genus 5, level 2 genus 81 (a closed, connected surface).
     for (level, tol, genus) in [(1u32, 0.02, 5i64), (2, 0.01, 81)] {
         let out = mesh(&menger(level), tol);
@@ -126,11 +126,17 @@ fn menger_sponges_are_exact_to_1e_9() {
         assert_eq!(report.shells, 1);
         assert_eq!(report.genus, Some(genus), "level {level}");
         let exact = (20.0f64 / 27.0).powi(level as i32);
+        // Exact but for the vertices' rounding to f32 (what STL stores).
+        let positions: Vec<glam::DVec3> = out.mesh.positions.iter().map(|&p| p.into()).collect();
+        let moved = csgkit::mesh::storable_error(csgkit::mesh::magnitude(&positions));
         let v = out.mesh.signed_volume();
         assert!(
-            (v - exact).abs() <= 1e-9 * exact,
+            (v - exact).abs() <= report.area * moved,
             "level {level}: {v} vs {exact}"
         );
-        assert!(out.deviation.unwrap().max <= 1e-9, "level {level}");
+        // The measure finds the surface along the field's gradient, which near a crease or
+        // corner of the boxes points along a diagonal: at most √3 times the true distance.
+        let dev = out.deviation.unwrap().max;
+        assert!(dev <= 3f64.sqrt() * moved + 1e-9, "level {level}: {dev}");
     }
 }

@@ -42,9 +42,9 @@ pub struct Meshed {
 }
 
 /// A grid with fewer cells than this along the model's longest side is refined (its
-/// tolerance halved until it has that many) when it finds no surface or makes a mesh that
-/// fails validation: with features about a cell wide, dual contouring can fold the surface
-/// through itself, and samples a cell apart can step over a whole solid. A finer grid only
+/// tolerance halved until it has that many) when it finds no surface, crosses features
+/// thinner than a cell, or makes a mesh that fails validation: samples a cell apart can
+/// step over a whole solid, and the parts of the model a coarse grid misses are large. A finer grid only
 /// lowers the error, so the tolerance asked for still holds. Finer grids that fail are
 /// reported as the bug they are.
 const COARSE_CELLS: f64 = 64.0;
@@ -102,6 +102,10 @@ pub fn mesh_and_validate(
         let attempt = mesh_once(tree, tol, simplify, quiet);
         let coarse = longest > 0.0 && tol.is_some_and(|t| longest / t < COARSE_CELLS);
         let why = match attempt {
+            Ok(m) if coarse && m.output.thin_features.count > 0 => format!(
+                "crosses {} features thinner than a cell",
+                m.output.thin_features.count
+            ),
             Ok(mut m) => {
                 say_refined(&first_failure, tol);
                 m.seconds = start.elapsed().as_secs_f64();
@@ -191,8 +195,16 @@ fn mesh_once(
 fn warn_thin_features(output: &MeshOutput, quiet: bool) {
     if !quiet && output.thin_features.count > 0 {
         let (at, width) = output.thin_features.examples[0];
+        let moved = output.untangled.moved;
+        let untangled = if moved > 0 {
+            format!(
+                "; {moved} vertices where the surface folded over them were moved toward their cell centres"
+            )
+        } else {
+            String::new()
+        };
         eprintln!(
-            "warning: {} grid edges cross features thinner than the tolerance (for example {} wide at [{}, {}, {}]); gaps were kept open, thinner solid parts may be missing: a finer --tolerance resolves them",
+            "warning: {} grid edges cross features thinner than the tolerance (for example {} wide at [{}, {}, {}]); gaps were kept open, thinner solid parts may be missing{untangled}: a finer --tolerance resolves them",
             output.thin_features.count,
             crate::g(width),
             crate::g(at[0]),
@@ -291,6 +303,7 @@ fn json(m: &Meshed, exact: Option<f64>) -> String {
         "shells": m.report.shells,
         "genus": m.report.genus,
         "thin_features": o.thin_features.count,
+        "untangled_vertices": o.untangled.moved,
         "stage_seconds": o.stage_seconds.iter().map(|(k, v)| (k.to_string(), serde_json::json!(v))).collect::<serde_json::Map<_, _>>(),
     });
     format!(

@@ -16,6 +16,7 @@ use super::topology::SheetTable;
 use crate::csg::bounds::Aabb3;
 use crate::sdf::DistanceField;
 use crate::trace::{Intervals, Ray, Tracer};
+use glam::DVec3;
 use rayon::prelude::*;
 
 /// What one chunk contributes.
@@ -108,8 +109,37 @@ fn apply_flips(samples: &mut sparse::ChunkSamples, coord: [u32; 3], flips: &[u64
 }
 
 /// Same-sign edges the Lipschitz bound cannot clear are first bounded by the chunk's tape
-/// over the edge (exact for spheres and boxes): most are cleared there, and only the rest
-/// are traced.
+/// over the edge (exact for spheres and boxes), then covered by balls free of surface
+/// ([`balls_cover`], which clears the edges near smooth surfaces whose bounds over boxes
+/// are loose, such as a torus's): most are cleared there, and only the rest are traced.
+/// Halvings of an edge [`balls_cover`] tries before leaving it to the tracer: at most
+/// 2⁴ − 1 evaluations of the field, against one exact trace (a quartic for a torus).
+const COVER_DEPTH: u32 = 4;
+
+/// True if the open balls of radius `|f|` around points of the segment `a → b`, which hold
+/// no surface since `|f|` never exceeds the distance to it (the field's contract, `sdf`),
+/// cover the segment: the ends', or, halving up to `depth` times, those of midpoints whose
+/// field has the ends' sign. A midpoint of the other sign is a thin feature: not covered.
+fn balls_cover(
+    f: &dyn Fn(DVec3) -> f64,
+    (a, va): (DVec3, f64),
+    (b, vb): (DVec3, f64),
+    depth: u32,
+) -> bool {
+    if va.abs() + vb.abs() > a.distance(b) {
+        return true;
+    }
+    if depth == 0 {
+        return false;
+    }
+    let m = a.midpoint(b);
+    let vm = f(m);
+    (vm < 0.0) == (va < 0.0)
+        && vm != 0.0
+        && balls_cover(f, (a, va), (m, vm), depth - 1)
+        && balls_cover(f, (m, vm), (b, vb), depth - 1)
+}
+
 fn thin_features(
     grid: &Grid,
     tracer: &Tracer<'_>,
@@ -129,6 +159,9 @@ fn thin_features(
             max: a.max(b),
         });
         if range.lo > 0.0 || range.hi < 0.0 {
+            continue;
+        }
+        if balls_cover(&|p| chunk.tape.distance(p), (a, va), (b, vb), COVER_DEPTH) {
             continue;
         }
         result.traced += 1;
@@ -152,5 +185,55 @@ fn thin_features(
                 .flips
                 .push(point_key(if va.abs() <= vb.abs() { start } else { e }));
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::trace::test_rng::Rng;
+
+    /// The exact distance to the unit sphere.
+    fn sphere(p: DVec3) -> f64 {
+        p.length() - 1.0
+    }
+
+    #[test]
+    fn balls_cover_a_segment_passing_near_a_sphere_and_not_one_through_its_cap() {
+        let near = (DVec3::new(-0.5, 1.05, 0.0), DVec3::new(0.5, 1.05, 0.0));
+        let through = (DVec3::new(-0.5, 0.95, 0.0), DVec3::new(0.5, 0.95, 0.0));
+        for (a, b) in [near, through] {
+            assert!(sphere(a) > 0.0 && sphere(b) > 0.0);
+        }
+        let cover = |(a, b): (DVec3, DVec3), depth| {
+            balls_cover(&sphere, (a, sphere(a)), (b, sphere(b)), depth)
+        };
+        // 0.05 from the sphere at its middle: sixteenths of the unit segment are covered.
+        assert!(!cover(near, 3));
+        assert!(cover(near, 4));
+        assert!(!cover(through, 8));
+    }
+
+    #[test]
+    fn balls_never_cover_a_segment_that_crosses_the_sphere() {
+        let mut rng = Rng(7);
+        let (mut covered, mut crossing) = (0, 0);
+        for _ in 0..200_000 {
+            let a = rng.unit() * rng.range(0.9, 1.1);
+            let b = a + rng.unit() * rng.range(0.01, 0.3);
+            let (va, vb) = (sphere(a), sphere(b));
+            if (va < 0.0) != (vb < 0.0) {
+                continue;
+            }
+            // Nearest point of the segment to the centre.
+            let t = (-a.dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+            let crosses = va > 0.0 && a.lerp(b, t).length() < 1.0;
+            let cleared = balls_cover(&sphere, (a, va), (b, vb), COVER_DEPTH);
+            assert!(!(crosses && cleared), "{a} {b}");
+            covered += cleared as u32;
+            crossing += crosses as u32;
+        }
+        // Both kinds occur, and most same-sign segments are cleared without a trace.
+        assert!(crossing > 100 && covered > 100_000, "{crossing} {covered}");
     }
 }

@@ -1,5 +1,34 @@
 //! The indexed triangle mesh shared by the mesher, the validator and the file formats.
 
+use glam::DVec3;
+
+/// The nearest point STL and glTF can store (`f32` coordinates). The mesher rounds every
+/// vertex it places to this, so the mesh it validates is the mesh that is written: a valid
+/// mesh in `f64` whose nearly coplanar triangles round into each other would otherwise be
+/// written broken.
+pub fn storable(p: DVec3) -> DVec3 {
+    p.as_vec3().as_dvec3()
+}
+
+/// The farthest [`storable`] moves a point whose coordinates are at most `magnitude` in
+/// absolute value: half a unit in the last place of `f32` per coordinate.
+pub fn storable_error(magnitude: f64) -> f64 {
+    0.5 * 3f64.sqrt() * f32::EPSILON as f64 * magnitude
+}
+
+/// The largest absolute coordinate of `positions` (0 for none).
+pub fn magnitude(positions: &[DVec3]) -> f64 {
+    positions
+        .iter()
+        .fold(0.0f64, |m, p| m.max(p.abs().max_element()))
+}
+
+/// A step that moves a point at `p` by at least a few `f32` units in the last place, so
+/// that two points that far apart stay apart once [`storable`].
+pub fn storable_step(p: DVec3) -> f64 {
+    4.0 * f32::EPSILON as f64 * p.abs().max_element()
+}
+
 /// A coloured part of a mesh: a run of triangles with one colour (OpenSCAD's `color()`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Part {

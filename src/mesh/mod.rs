@@ -20,18 +20,23 @@
 //!    from the tracer's intervals along the edge; each sheet vertex is the QEF minimiser of
 //!    its crossings (Schaefer–Warren truncated pseudo-inverse) clamped to its cell, so
 //!    corners, rims and boolean edges stay sharp; quads split along the diagonal nearer the
-//!    surface.
+//!    surface. Every vertex is rounded to `f32` ([`storable`]), so the mesh validated is the
+//!    mesh STL and glTF store.
 //! 6. **Thin features**: a same-sign grid edge whose samples' Lipschitz bound allows a zero
-//!    is traced exactly; crossings found there are thin features the grid misses, reported
-//!    with their location.
-//! 7. **Deviation** ([`deviation`]): distance from vertices and triangle centroids to the
+//!    is traced exactly (unless balls free of surface cover it); crossings found there are
+//!    thin features the grid misses, reported with their location.
+//! 7. **Untangling** ([`untangle`], where there are thin features, and for every
+//!    unsimplified mesh): vertices of triangles that fold through each other move toward
+//!    their cells' centres until none do.
+//! 8. **Deviation** ([`deviation`]): distance from vertices and triangle centroids to the
 //!    exact surface, by the tracer.
-//! 8. **Simplification** ([`simplify`], on unless [`MeshOptions::simplify`] is false):
+//! 9. **Simplification** ([`simplify`], on unless [`MeshOptions::simplify`] is false):
 //!    quadric-error edge collapse (Garland–Heckbert 1997) under the link condition (Dey et
 //!    al. 1999), each collapse accepted only if the changed triangles stay within a budget
 //!    of the exact surface (the grid mesh's measured deviation, or the grid's own sag
 //!    `h²κ` where the surface curves); flat faces become a few triangles. The result is
-//!    measured again and validated, and repaired where it is not sound.
+//!    measured again and validated, and repaired where it is not sound; a grid mesh found
+//!    unsound only then is untangled and simplified again.
 //!
 //! Sources: surface nets (Gibson 1998, via the fast-surface-nets crate), dual contouring
 //! with QEF vertex placement (Ju, Losasso, Schaefer & Warren, "Dual Contouring of Hermite
@@ -53,10 +58,11 @@ pub mod refine;
 pub mod simplify;
 pub mod sparse;
 pub mod topology;
+pub mod untangle;
 pub mod validate;
 
 pub use deviation::Deviation;
-pub use indexed::{IndexedMesh, Part};
+pub use indexed::{IndexedMesh, Part, magnitude, storable, storable_error, storable_step};
 
 use glam::DVec3;
 use rayon::prelude::*;
@@ -67,7 +73,7 @@ use crate::csg::LoweredTree;
 use crate::sdf::DistanceField;
 use crate::trace::{TraceError, Tracer};
 use chunk::ChunkResult;
-use grid::{CHUNK, Grid, edge_key};
+use grid::{CHUNK, Grid, edge_key, key_point};
 use local_field::LocalField;
 use topology::SheetTable;
 
@@ -133,8 +139,10 @@ pub struct MeshOutput {
     pub deviation: Option<Deviation>,
     /// What simplification did (`None` when it was off).
     pub simplified: Option<simplify::SimplifyStats>,
-    /// The validation of `mesh`, when simplification already ran it.
+    /// The validation of `mesh`, when untangling or simplification already ran it.
     pub validation: Option<validate::MeshReport>,
+    /// What untangling did (zero rounds: not needed, no thin features).
+    pub untangled: untangle::UntangleStats,
     /// Wall-clock seconds of each stage, in order.
     pub stage_seconds: Vec<(&'static str, f64)>,
 }
@@ -380,7 +388,8 @@ fn assemble(
         }
         start = end;
     }
-    let positions: Vec<DVec3> = placed.into_iter().map(|p| p.0).collect();
+    let (mut positions, masses): (Vec<DVec3>, Vec<DVec3>) =
+        placed.into_iter().map(|(p, m)| (storable(p), m)).unzip();
     clock.lap("vertices");
     // The field pruned to boxes around the vertices: the same values as the whole field
     // there, at the cost of the few leaves that matter (local_field's docs).
@@ -392,16 +401,34 @@ fn assemble(
             .map(|i| i as u32)
             .unwrap_or(u32::MAX)
     };
-    let tris: Vec<([[u32; 3]; 2], u32)> = quads
+    let rings: Vec<[u32; 4]> = quads.par_iter().map(|q| q.ring.map(index)).collect();
+    let split = |ring: [u32; 4], positions: &[DVec3]| refine::split_quad(ring, positions, &local);
+    let mut tris: Vec<([[u32; 3]; 2], u32)> = rings
         .par_iter()
         .zip(crossings.par_iter())
-        .map(|(q, c)| {
-            let ring = q.ring.map(index);
-            let colour = c.leaf.map_or(u32::MAX, |l| l.0);
-            (refine::split_quad(ring, &positions, &local), colour)
-        })
+        .map(|(&ring, c)| (split(ring, &positions), c.leaf.map_or(u32::MAX, |l| l.0)))
         .collect();
-    let mesh = build_mesh(&positions, &tris, tree);
+    let cells: Vec<u64> = seeds.iter().map(|s| s.0 >> 2).collect();
+    let centre = |cell: u64| grid.point(key_point(cell)) + DVec3::splat(0.5 * grid.h);
+    let anchors = untangle::anchors(&cells, &masses, &centre);
+    let untangle_grid_mesh = |positions: &mut Vec<DVec3>, tris: &mut Vec<_>| {
+        let grid_mesh = untangle::GridMesh {
+            positions,
+            anchors: &anchors,
+            rings: &rings,
+            triangles: tris,
+        };
+        untangle::untangle(grid_mesh, &split, &|p, t| build_mesh(p, t, tree))
+    };
+    // Features thinner than a cell are where the quads can fold through each other; an
+    // unsimplified mesh is validated anyway, so checking it here costs nothing.
+    let (mesh, grid_report, mut untangled) = if thin.count > 0 || !options.simplify {
+        let (mesh, report, stats) = untangle_grid_mesh(&mut positions, &mut tris);
+        (mesh, Some(report), stats)
+    } else {
+        let mesh = build_mesh(&positions, &tris, tree);
+        (mesh, None, untangle::UntangleStats::default())
+    };
     clock.lap("triangles");
     let measure = |mesh: &IndexedMesh| {
         let p: Vec<DVec3> = mesh
@@ -419,13 +446,21 @@ fn assemble(
             field,
             h: grid.h,
         };
-        let s = simplify::simplify(&mesh, &surface);
+        let mut s = simplify::simplify(&mesh, &surface);
+        if !s.report.is_printable() && grid_report.is_none() {
+            // Simplification cannot repair a grid mesh that was broken to begin with.
+            let (mesh, _, stats) = untangle_grid_mesh(&mut positions, &mut tris);
+            untangled = stats;
+            if stats.moved > 0 {
+                s = simplify::simplify(&mesh, &surface);
+            }
+        }
         clock.lap("simplify");
         (s.mesh, Some(s.deviation), Some(s.stats), Some(s.report))
     } else {
         let deviation = options.measure_deviation.then(|| measure(&mesh));
         clock.lap("deviation");
-        (mesh, deviation, None, None)
+        (mesh, deviation, None, grid_report)
     };
     Ok(MeshOutput {
         mesh,
@@ -441,6 +476,7 @@ fn assemble(
         deviation,
         simplified,
         validation,
+        untangled,
         stage_seconds: clock.laps,
     })
 }

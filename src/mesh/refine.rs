@@ -9,6 +9,7 @@ use glam::DVec3;
 
 use super::deviation::FieldAt;
 use super::grid::{Grid, edge_key, key_point};
+use super::indexed::storable_step;
 use super::qef::Qef;
 use super::topology::{SheetTable, edge_corners};
 use crate::csg::lowered::LeafId;
@@ -202,8 +203,8 @@ pub fn split_quad<F: FieldAt + ?Sized>(ring: [u32; 4], pos: &[DVec3], field: &F)
 
 /// Moves apart the vertices of one cell's sheets that landed on the same point (two solids
 /// touching along an edge or at a point, where both QEFs find the shared corner): each moves
-/// `1e-5·h` toward its own sheet's mass point, so the shells share no vertex position and
-/// do not touch.
+/// `1e-5·h` (or a few `f32` units in the last place, if more) toward its own sheet's mass
+/// point, so the shells share no vertex position and do not touch, also once written.
 pub fn separate_sheets(placed: &mut [(DVec3, DVec3)], h: f64) {
     let close = 1e-7 * h;
     for i in 0..placed.len() {
@@ -212,7 +213,7 @@ pub fn separate_sheets(placed: &mut [(DVec3, DVec3)], h: f64) {
         if shared {
             let (p, m) = placed[i];
             let away = (m - p).normalize_or_zero();
-            placed[i].0 = p + away * (1e-5 * h);
+            placed[i].0 = p + away * (1e-5 * h).max(storable_step(p));
         }
     }
 }

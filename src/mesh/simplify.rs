@@ -79,18 +79,26 @@ use rayon::prelude::*;
 
 use super::deviation::{self, Deviation};
 use super::validate::{MeshReport, validate};
-use super::{IndexedMesh, Part};
+use super::{IndexedMesh, Part, magnitude, storable_error};
 
 /// Simplification runs again at most this many times with more vertices frozen before the
 /// unsimplified mesh is returned.
 pub const MAX_ROUNDS: u32 = 3;
-/// The budget's floor, in cell sizes (rounding of positions and of the tracer).
+/// The budget's floor, in cell sizes (rounding of the tracer; the rounding of positions to
+/// f32 is added to it).
 pub const BUDGET_FLOOR: f64 = 1e-9;
 /// The sag allowance is this times `h²κ`: two thirds of the grid's own sag bound
 /// `1.5h²κ` (tests/mesh_volumes.rs), which leaves room for curvature estimated a little low.
 pub const SAG_ALLOWANCE: f64 = 1.0;
 /// No allowance exceeds this many cell sizes.
 pub const MAX_ALLOWANCE: f64 = 0.5;
+
+/// The least budget of any vertex: the tracer's rounding, and the rounding of each
+/// collapse's new vertex to f32 as the mesh's are (`storable`), which may land it that far
+/// off the surface.
+pub fn budget_floor(positions: &[DVec3], h: f64) -> f64 {
+    BUDGET_FLOOR * h + storable_error(magnitude(positions))
+}
 
 /// What simplification did.
 #[derive(Debug, Clone, PartialEq)]
@@ -158,7 +166,7 @@ pub fn simplify(mesh: &IndexedMesh, surface: &Surface<'_, '_>) -> Simplified {
         surface.h,
     );
     let before = deviation::summarize(&positions, &mesh.triangles, &at_vertices, &at_centroids);
-    let floor = BUDGET_FLOOR * surface.h;
+    let floor = budget_floor(&positions, surface.h);
     let allowance = sag_allowance(surface, &positions, &mesh.triangles, &keys);
     let local = local_deviation(&mesh.triangles, &at_vertices, &at_centroids);
     let budget: Vec<f64> = (0..positions.len())

@@ -28,7 +28,7 @@ pub mod kensler;
 pub mod polyhedron;
 pub mod sphere;
 #[cfg(test)]
-mod test_rng;
+pub(crate) mod test_rng;
 pub mod tree;
 
 pub use boolean::{MERGE_REL, Op, merge_tolerance};

@@ -1,4 +1,4 @@
-//! A deterministic random source for the unit tests of the tracer (SplitMix64, no
+//! A deterministic random source for the unit tests of the tracer and the mesher (SplitMix64, no
 //! dependency), and the lowered tree of a source text. The integration tests have their
 //! own in `tests/trace_common`, which unit tests cannot reach.
 

@@ -23,6 +23,7 @@ use smallvec::SmallVec;
 use super::exact::Exact;
 use super::quadric::Quadric;
 use super::queue::Queue;
+use crate::mesh::storable;
 
 /// Input edges whose triangles' normals differ by more than this are features.
 pub const FEATURE_ANGLE_DEG: f64 = 30.0;
@@ -333,7 +334,7 @@ impl Decimator<'_, '_, '_> {
             return None;
         }
         if self.class[a as usize] == Class::Smooth && self.class[b as usize] == Class::Smooth {
-            let p = q.minimiser(0.5 * (pa + pb) - o) + o;
+            let p = storable(q.minimiser(0.5 * (pa + pb) - o) + o);
             // An endpoint keeps an exact position: prefer it unless the new point is
             // meaningfully better.
             let err = q.error(p - o) + 1e-20 * h * h * q.weight;
