@@ -378,6 +378,7 @@ impl<'t> Tracer<'t> {
             tol: merge_tolerance(ray, self.scale),
             hit_min,
             snap,
+            span: (f64::NEG_INFINITY, f64::INFINITY),
         }
     }
 
@@ -416,7 +417,12 @@ impl<'t> Tracer<'t> {
         if leaf.0 as usize >= self.leaves.len() || !(t_min <= t_max) || !usable(ray) {
             return;
         }
-        let q = self.query(ray, t_min, None);
+        let mut q = self.query(ray, t_min, None);
+        // Nothing outside [t_min, t_max] is read (`emit` clips there): a revolution's
+        // quartic is solved on that span, padded so that a crossing at either end and the
+        // merging within `tol` come out as on the whole line.
+        let pad = 4.0 * q.tol + 1e-9 * (t_max - t_min);
+        q.span = (t_min - pad, t_max + pad);
         with_scratch(|s| {
             self.eval_leaf(leaf.0, &q, s);
             self.emit(&s.buf, t_min, t_max, out);

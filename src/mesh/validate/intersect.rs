@@ -32,6 +32,9 @@ fn c3(p: &P) -> Coord3D<f64> {
 /// Sign of the volume of `(a, b, c, d)`: positive when `d` is below the plane of `a, b, c`
 /// seen with `a, b, c` counter-clockwise (Shewchuk's convention).
 fn orient(a: &P, b: &P, c: &P, d: &P) -> i8 {
+    if let Some(s) = orient_filtered(a, b, c, d) {
+        return s;
+    }
     // Four points with one coordinate in common lie in a plane normal to that axis, so the
     // volume is exactly 0. Flat faces of CAD models are mostly such planes, and on an exact
     // zero the adaptive predicate runs to its slowest, exact stage to find it.
@@ -46,6 +49,34 @@ fn orient(a: &P, b: &P, c: &P, d: &P) -> i8 {
         }
     }
     sign(orient3d(c3(a), c3(b), c3(c), c3(d)))
+}
+
+/// The sign of Shewchuk's `orient3d` where its first, floating-point stage decides it:
+/// the same expression and error bound (`o3derrboundA` times the permanent), inlined here
+/// because the crate's function is not, and most pairs of a curved mesh end at this stage.
+#[inline(always)]
+fn orient_filtered(a: &P, b: &P, c: &P, d: &P) -> Option<i8> {
+    // Shewchuk's ε is half an ulp of 1.
+    const EPS: f64 = f64::EPSILON * 0.5;
+    const BOUND_A: f64 = (7.0 + 56.0 * EPS) * EPS;
+    let [adx, ady, adz] = [a[0] - d[0], a[1] - d[1], a[2] - d[2]];
+    let [bdx, bdy, bdz] = [b[0] - d[0], b[1] - d[1], b[2] - d[2]];
+    let [cdx, cdy, cdz] = [c[0] - d[0], c[1] - d[1], c[2] - d[2]];
+    let (bdxcdy, cdxbdy) = (bdx * cdy, cdx * bdy);
+    let (cdxady, adxcdy) = (cdx * ady, adx * cdy);
+    let (adxbdy, bdxady) = (adx * bdy, bdx * ady);
+    let det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
+    let permanent = (bdxcdy.abs() + cdxbdy.abs()) * adz.abs()
+        + (cdxady.abs() + adxcdy.abs()) * bdz.abs()
+        + (adxbdy.abs() + bdxady.abs()) * cdz.abs();
+    let bound = BOUND_A * permanent;
+    if det > bound {
+        Some(1)
+    } else if -det > bound {
+        Some(-1)
+    } else {
+        None
+    }
 }
 
 /// True if the points, projected along axis `k`, are at most two distinct points.
@@ -382,6 +413,40 @@ mod tests {
             }
         }
         assert!(zeros > 10_000 && nonzeros > 10_000, "{zeros} {nonzeros}");
+    }
+
+    /// The inlined first stage never contradicts the adaptive predicate, on nearly
+    /// coplanar quadruples (a point a few ulps off a random plane) where it must defer
+    /// often, and decides the plainly non-coplanar ones.
+    #[test]
+    fn the_filtered_stage_agrees_with_the_exact_predicate_or_defers() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut unit = || {
+            xorshift(&mut state);
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let (mut deferred, mut decided) = (0, 0);
+        for i in 0..200_000 {
+            let p: [P; 3] = std::array::from_fn(|_| [unit(), unit(), unit()]);
+            let (s, t) = (unit(), unit());
+            let off = if i % 2 == 0 { 1e-15 } else { 0.3 } * unit();
+            let d: P = std::array::from_fn(|k| {
+                p[0][k] + s * (p[1][k] - p[0][k]) + t * (p[2][k] - p[0][k]) + off
+            });
+            let exact = sign(orient3d(c3(&p[0]), c3(&p[1]), c3(&p[2]), c3(&d)));
+            match orient_filtered(&p[0], &p[1], &p[2], &d) {
+                Some(f) => {
+                    assert_eq!(f, exact, "{p:?} {d:?}");
+                    decided += 1;
+                }
+                None => deferred += 1,
+            }
+            assert_eq!(orient(&p[0], &p[1], &p[2], &d), exact);
+        }
+        assert!(
+            deferred > 10_000 && decided > 100_000,
+            "{deferred} {decided}"
+        );
     }
 
     /// The coplanar branch of `meet_beyond_corner` (angles at the shared corner) against

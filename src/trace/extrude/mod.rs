@@ -203,7 +203,20 @@ impl PreparedRotateExtrude {
 
     /// Appends the intervals of the whole line `ray` (local frame) inside the solid.
     pub fn ray_intervals(&self, ray: &Ray, leaf: LeafId, out: &mut Intervals) {
-        revolve::revolve_intervals(&self.profile, &self.wedge, ray, leaf, out)
+        let line = (f64::NEG_INFINITY, f64::INFINITY);
+        revolve::revolve_intervals(&self.profile, &self.wedge, ray, line, leaf, out)
+    }
+
+    /// [`ray_intervals`](Self::ray_intervals) within the parameters `span` only: an interval
+    /// reaching past an end of the span ends there, with the ray's direction as its normal.
+    pub fn ray_intervals_within(
+        &self,
+        ray: &Ray,
+        span: (f64, f64),
+        leaf: LeafId,
+        out: &mut Intervals,
+    ) {
+        revolve::revolve_intervals(&self.profile, &self.wedge, ray, span, leaf, out)
     }
 
     /// True if `p` (local frame) is inside.
@@ -259,6 +272,23 @@ impl PreparedExtrusion {
         match self {
             PreparedExtrusion::Linear(l) => l.ray_intervals(ray, leaf, out),
             PreparedExtrusion::Rotate(r) => r.ray_intervals(ray, leaf, out),
+        }
+    }
+
+    /// [`ray_intervals`](Self::ray_intervals), of which only the parameters in `span` are
+    /// read: a revolution solves for crossings there only (an interval reaching past an end
+    /// of the span ends there, with the ray's direction as its normal); a linear extrusion
+    /// gives the whole line.
+    pub fn ray_intervals_within(
+        &self,
+        ray: &Ray,
+        span: (f64, f64),
+        leaf: LeafId,
+        out: &mut Intervals,
+    ) {
+        match self {
+            PreparedExtrusion::Linear(l) => l.ray_intervals(ray, leaf, out),
+            PreparedExtrusion::Rotate(r) => r.ray_intervals_within(ray, span, leaf, out),
         }
     }
 

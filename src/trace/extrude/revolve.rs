@@ -87,11 +87,13 @@ pub(crate) fn revolve_contains(prof: &PreparedProfile, wedge: &Wedge, p: DVec3) 
 /// Slack beyond the ends of a segment, in units of its length.
 const END_SLACK: f64 = 1e-9;
 
-/// Appends the intervals of a revolution.
+/// Appends the intervals of a revolution along the ray within the parameters `span`
+/// (infinite for the whole line; an interval past an end of a finite span ends there).
 pub(crate) fn revolve_intervals(
     prof: &PreparedProfile,
     wedge: &Wedge,
     ray: &Ray,
+    span: (f64, f64),
     leaf: LeafId,
     out: &mut Intervals,
 ) {
@@ -111,6 +113,10 @@ pub(crate) fn revolve_intervals(
     let Some((t0, t1)) = clip_cylinder(o.truncate(), d.truncate(), rmax + m, z0, z1) else {
         return;
     };
+    let (t0, t1) = (t0.max(span.0), t1.min(span.1));
+    if t0 >= t1 {
+        return;
+    }
     let tc = 0.5 * (t0 + t1);
     let (s0, s1) = (t0 - tc, t1 - tc);
     let oc = o + d * tc;
@@ -257,4 +263,47 @@ pub(crate) fn revolve_intervals(
             exit: end(b, false),
         })
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::csg::lowered::LeafId;
+    use crate::trace::test_rng::{Rng, lowered};
+    use crate::trace::{Intervals, Ray, Tracer};
+    use glam::DVec3;
+
+    /// A leaf's intervals on a segment (`leaf_intervals`, which solves the quartic on the
+    /// segment's span only) against the whole line's (`intervals`, the tree being the one
+    /// leaf): the same crossings to rounding, on short segments like the mesher's grid
+    /// edges and on long ones, starting inside or outside, for a torus and a partial one.
+    #[test]
+    fn a_revolution_on_a_span_crosses_where_it_does_on_the_whole_line() {
+        for src in [
+            "rotate_extrude() translate([2, 0]) circle(0.5);",
+            "rotate_extrude(angle = 250) translate([2, 0]) circle(0.5);",
+        ] {
+            let tree = lowered(src);
+            let tracer = Tracer::new(&tree).unwrap();
+            let mut rng = Rng(11);
+            let (mut a, mut b) = (Intervals::new(), Intervals::new());
+            let mut crossings = 0;
+            for i in 0..20_000 {
+                let o = rng.in_box(DVec3::new(-2.6, -2.6, -0.6), DVec3::new(2.6, 2.6, 0.6));
+                let len = if i % 2 == 0 { 0.05 } else { 4.0 };
+                let ray = Ray::new(o, rng.unit() * len);
+                tracer.leaf_intervals(LeafId(0), &ray, 0.0, 1.0, &mut a);
+                tracer.intervals(&ray, 0.0, 1.0, &mut b);
+                assert_eq!(a.len(), b.len(), "{src}: {ray:?}");
+                for (x, y) in a.iter().zip(b.iter()) {
+                    for (p, q) in [(x.enter, y.enter), (x.exit, y.exit)] {
+                        assert_eq!(p.is_clipped(), q.is_clipped(), "{src}: {ray:?}");
+                        assert!((p.t - q.t).abs() <= 1e-9, "{src}: {ray:?} {p:?} {q:?}");
+                        assert!((p.normal - q.normal).length() <= 1e-6, "{src}: {ray:?}");
+                        crossings += !p.is_clipped() as u32;
+                    }
+                }
+            }
+            assert!(crossings > 5_000, "{src}: {crossings}");
+        }
+    }
 }

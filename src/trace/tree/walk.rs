@@ -21,6 +21,9 @@ pub(crate) struct Query {
     pub(super) hit_min: f64,
     /// Leaving a surface: (leaf, its window, other leaves' window).
     pub(super) snap: Option<(u32, f64, f64)>,
+    /// The only parameters whose crossings the caller reads, padded (the whole line
+    /// unless narrowed): the root solvers of revolutions search only there.
+    pub(super) span: (f64, f64),
 }
 
 #[derive(Default)]
@@ -127,7 +130,8 @@ impl<'t> Tracer<'t> {
             Shape::Polyhedron(x) => x.ray_intervals_with(&local, id, &mut s.buf, &mut s.poly),
             Shape::Extrusion { rays, .. } => {
                 s.leaf.clear();
-                rays.ray_intervals(&local, id, &mut s.leaf);
+                // An affine map keeps the ray's parameter: the span holds in the leaf's frame.
+                rays.ray_intervals_within(&local, q.span, id, &mut s.leaf);
                 s.buf.extend_from_slice(&s.leaf);
             }
         }
