@@ -63,38 +63,26 @@ fn a_grid_of_fewer_than_eight_cells_is_refined_to_eight() {
 }
 
 #[test]
-fn a_coarse_grid_that_crosses_thin_features_is_refined_to_64_cells() {
-    // 32 cells along the showcase's 300 mm miss most of its 2 mm floor slab; the grid is
-    // halved until it has 64 cells along that side (4.6875), which still misses the floor
-    // (said as thin features) but is no longer coarse for the model.
-    let dir = out_dir("thin");
-    let stl = dir.join("showcase.stl");
-    let (code, r, err) = mesh("models/showcase.scad", "9.375", &stl);
-    assert_eq!(code, Some(0), "{err}");
-    assert!(err.contains("features thinner than a cell"), "{err}");
-    assert_eq!(r["tolerance"].as_f64(), Some(4.6875), "{r}");
-    assert_eq!(r["tolerance_requested"].as_f64(), Some(9.375), "{r}");
-    assert_eq!(check_exit(&stl), Some(0));
-}
-
-#[test]
 fn a_surface_folded_by_a_sheet_thinner_than_a_cell_is_untangled_not_refined() {
     // At 3.75 (80 cells) the torus resting on the 2 mm floor shares cells with the floor's
     // underside, and the QEF vertices there folded the surface through itself (63
     // self-intersecting pairs). Untangled, the mesh is printable at the tolerance asked for,
     // and every vertex stays in its cell, which holds surface: the deviation is at most a
     // cell's diagonal, √3 · 3.75.
-    let dir = out_dir("fold");
-    let stl = dir.join("showcase.stl");
-    let (code, r, err) = mesh("models/showcase.scad", "3.75", &stl);
-    assert_eq!(code, Some(0), "{err}");
-    assert_eq!(r["tolerance"].as_f64(), Some(3.75), "{r}");
-    assert_eq!(r["tolerance_requested"].as_f64(), Some(3.75), "{r}");
-    assert!(r["untangled_vertices"].as_u64().unwrap() > 0, "{r}");
-    assert!(err.contains("moved toward their cell centres"), "{err}");
-    let max = r["max_deviation"].as_f64().unwrap();
-    assert!(max <= 3.0f64.sqrt() * 3.75, "{r}");
-    assert_eq!(check_exit(&stl), Some(0));
+    // The same at 9.375 (32 cells, a coarse grid, which was refined because it failed).
+    for (tolerance, t) in [("3.75", 3.75), ("9.375", 9.375)] {
+        let dir = out_dir(&format!("fold-{tolerance}"));
+        let stl = dir.join("showcase.stl");
+        let (code, r, err) = mesh("models/showcase.scad", tolerance, &stl);
+        assert_eq!(code, Some(0), "{err}");
+        assert_eq!(r["tolerance"].as_f64(), Some(t), "{r}");
+        assert_eq!(r["tolerance_requested"].as_f64(), Some(t), "{r}");
+        assert!(r["untangled_vertices"].as_u64().unwrap() > 0, "{r}");
+        assert!(err.contains("moved toward their cell centres"), "{err}");
+        let max = r["max_deviation"].as_f64().unwrap();
+        assert!(max <= 3.0f64.sqrt() * t, "{r}");
+        assert_eq!(check_exit(&stl), Some(0));
+    }
 }
 
 #[test]

@@ -42,9 +42,9 @@ pub struct Meshed {
 }
 
 /// A grid with fewer cells than this along the model's longest side is refined (its
-/// tolerance halved until it has that many) when it finds no surface, crosses features
-/// thinner than a cell, or makes a mesh that fails validation: samples a cell apart can
-/// step over a whole solid, and the parts of the model a coarse grid misses are large. A finer grid only
+/// tolerance halved until it has that many) when it finds no surface, only features thinner
+/// than a cell, or makes a mesh that fails validation: samples a cell apart can step over a
+/// whole solid. A finer grid only
 /// lowers the error, so the tolerance asked for still holds. Finer grids that fail are
 /// reported as the bug they are.
 const COARSE_CELLS: f64 = 64.0;
@@ -102,10 +102,6 @@ pub fn mesh_and_validate(
         let attempt = mesh_once(tree, tol, simplify, quiet);
         let coarse = longest > 0.0 && tol.is_some_and(|t| longest / t < COARSE_CELLS);
         let why = match attempt {
-            Ok(m) if coarse && m.output.thin_features.count > 0 => format!(
-                "crosses {} features thinner than a cell",
-                m.output.thin_features.count
-            ),
             Ok(mut m) => {
                 say_refined(&first_failure, tol);
                 m.seconds = start.elapsed().as_secs_f64();

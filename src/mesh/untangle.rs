@@ -8,7 +8,8 @@
 //! and corners: that placement cannot self-intersect (the starting point of Gibson's surface
 //! nets, 1998). So the vertices of intersecting (and of degenerate) triangles are moved halfway to their cell's
 //! centre, round after round, until the mesh validates; the last round moves them the whole
-//! way. A cell with several sheets anchors each sheet between the centre and that sheet's
+//! way. Vertices of different cells clamped onto the same grid point (welded into a
+//! non-manifold edge or vertex) move the same way, apart. A cell with several sheets anchors each sheet between the centre and that sheet's
 //! mass point instead, so its sheets stay apart. Only vertices of intersecting triangles
 //! move; the rest of the mesh keeps its exact placement, and the deviation measured
 //! afterwards includes what the moves cost.
@@ -48,7 +49,8 @@ pub struct GridMesh<'a> {
     pub triangles: &'a mut [QuadTriangles],
 }
 
-/// Moves vertices of intersecting and degenerate triangles toward their anchors until `build(...)`'s mesh
+/// Moves vertices of intersecting and degenerate triangles, and vertices welded into a
+/// non-manifold edge or vertex, toward their anchors until `build(...)`'s mesh
 /// has no self-intersections or the rounds run out; re-splits every quad a move touched
 /// with `split`. Returns the last mesh, its validation and what was done.
 pub fn untangle(
@@ -82,6 +84,24 @@ pub fn untangle(
                 any = true;
             }
         }
+        // Vertices of different cells clamped onto the same grid point weld into one:
+        // a non-manifold edge or vertex there. Every vertex at such a point moves.
+        let mut shared: Vec<[u64; 3]> = report
+            .non_manifold_edges
+            .iter()
+            .flat_map(|e| e.vertices)
+            .chain(report.non_manifold_vertices.iter().map(|v| v.vertex))
+            .map(|v| bits(positions[v as usize]))
+            .collect();
+        if !shared.is_empty() {
+            shared.sort_unstable();
+            for (v, p) in positions.iter().enumerate() {
+                if shared.binary_search(&bits(*p)).is_ok() {
+                    moving[v] = true;
+                    any = true;
+                }
+            }
+        }
         if !any || stats.rounds > HALVING_ROUNDS + 1 {
             return (mesh, report, stats);
         }
@@ -103,6 +123,11 @@ pub fn untangle(
         }
         stats.moved = ever_moved.iter().filter(|&&m| m).count();
     }
+}
+
+/// A position's bits, `-0` as `+0` (the validator's welding key).
+fn bits(p: DVec3) -> [u64; 3] {
+    (p + DVec3::ZERO).to_array().map(f64::to_bits)
 }
 
 /// Each vertex's anchor: its cell's centre, or for a cell with several sheets the point
