@@ -411,6 +411,9 @@ fn assemble(
     let cells: Vec<u64> = seeds.iter().map(|s| s.0 >> 2).collect();
     let centre = |cell: u64| grid.point(key_point(cell)) + DVec3::splat(0.5 * grid.h);
     let anchors = untangle::anchors(&cells, &masses, &centre);
+    // Freed before validation allocates (hundreds of MB on a large model): the allocator
+    // reuses their pages instead of faulting in and zeroing fresh ones.
+    drop((quads, crossings, edges, seeds, cells, masses));
     let untangle_grid_mesh = |positions: &mut Vec<DVec3>, tris: &mut Vec<_>| {
         let grid_mesh = untangle::GridMesh {
             positions,
