@@ -6,19 +6,19 @@
 //! other. With every vertex at its cell's centre, though, each quad is the face of the dual
 //! grid around its grid edge, and faces of the dual grid meet only along their shared edges
 //! and corners: that placement cannot self-intersect (the starting point of Gibson's surface
-//! nets, 1998). So the vertices of intersecting (and of degenerate) triangles are moved halfway to their cell's
-//! centre, round after round, until the mesh validates; the last round moves them the whole
-//! way. Vertices of different cells clamped onto the same grid point (welded into a
-//! non-manifold edge or vertex) move the same way, apart. A cell with several sheets anchors each sheet between the centre and that sheet's
-//! mass point instead, so its sheets stay apart. Only vertices of intersecting triangles
-//! move; the rest of the mesh keeps its exact placement, and the deviation measured
-//! afterwards includes what the moves cost.
+//! nets, 1998). So the vertices of intersecting or degenerate triangles, and the vertices of
+//! different cells clamped onto one grid point (welded into a non-manifold edge or vertex),
+//! are moved halfway to their cell's centre, round after round, until the mesh validates;
+//! the last round moves them the whole way. A cell with several sheets anchors each sheet
+//! between the centre and that sheet's mass point instead, so its sheets stay apart. Only
+//! those vertices move; the rest of the mesh keeps its exact placement, and the deviation
+//! measured afterwards includes what the moves cost.
 //!
 //! Knows the grid mesh's vertices and quads and the validator; nothing of the tree.
 
 use glam::DVec3;
 
-use super::validate::{MeshReport, validate};
+use super::validate::{MeshReport, validate, weld_key};
 use super::{IndexedMesh, storable};
 
 /// Rounds of halving before the last, which moves the remaining offenders to their anchors.
@@ -91,12 +91,12 @@ pub fn untangle(
             .iter()
             .flat_map(|e| e.vertices)
             .chain(report.non_manifold_vertices.iter().map(|v| v.vertex))
-            .map(|v| bits(positions[v as usize]))
+            .map(|v| weld_key(&positions[v as usize].to_array()))
             .collect();
         if !shared.is_empty() {
             shared.sort_unstable();
             for (v, p) in positions.iter().enumerate() {
-                if shared.binary_search(&bits(*p)).is_ok() {
+                if shared.binary_search(&weld_key(&p.to_array())).is_ok() {
                     moving[v] = true;
                     any = true;
                 }
@@ -123,11 +123,6 @@ pub fn untangle(
         }
         stats.moved = ever_moved.iter().filter(|&&m| m).count();
     }
-}
-
-/// A position's bits, `-0` as `+0` (the validator's welding key).
-fn bits(p: DVec3) -> [u64; 3] {
-    (p + DVec3::ZERO).to_array().map(f64::to_bits)
 }
 
 /// Each vertex's anchor: its cell's centre, or for a cell with several sheets the point

@@ -287,7 +287,7 @@ fn weld_by_position(positions: &[[f64; 3]]) -> Vec<u32> {
     let mut keyed: Vec<([u64; 3], u32)> = positions
         .par_iter()
         .enumerate()
-        .map(|(i, p)| (p.map(|c| (c + 0.0).to_bits()), i as u32))
+        .map(|(i, p)| (weld_key(p), i as u32))
         .collect();
     keyed.par_sort_unstable();
     let mut weld = vec![0u32; positions.len()];
@@ -297,6 +297,11 @@ fn weld_by_position(positions: &[[f64; 3]]) -> Vec<u32> {
         }
     }
     weld
+}
+
+/// The key vertices are welded by: the position's bits, `-0` as `+0`.
+pub(crate) fn weld_key(p: &[f64; 3]) -> [u64; 3] {
+    p.map(|c| (c + 0.0).to_bits())
 }
 
 fn first_finite_corner(mesh: &IndexedMesh, t: &[u32; 3]) -> [f64; 3] {

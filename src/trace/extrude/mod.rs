@@ -203,8 +203,7 @@ impl PreparedRotateExtrude {
 
     /// Appends the intervals of the whole line `ray` (local frame) inside the solid.
     pub fn ray_intervals(&self, ray: &Ray, leaf: LeafId, out: &mut Intervals) {
-        let line = (f64::NEG_INFINITY, f64::INFINITY);
-        revolve::revolve_intervals(&self.profile, &self.wedge, ray, line, leaf, out)
+        self.ray_intervals_within(ray, (f64::NEG_INFINITY, f64::INFINITY), leaf, out)
     }
 
     /// [`ray_intervals`](Self::ray_intervals) within the parameters `span` only: an interval
