@@ -32,6 +32,7 @@
 //! Volume by the divergence theorem, area as the sum of triangle areas. Knows nothing of
 //! files, of the mesher or of the solid the mesh came from.
 
+mod fans;
 mod intersect;
 mod topology;
 
@@ -243,7 +244,7 @@ pub fn validate(mesh: &IndexedMesh) -> MeshReport {
     // The topology (mostly sorting, one thread) alongside the pair tests (all threads).
     let (topo, (pairs, truncated)) = rayon::join(
         || Topology::build(&tris),
-        || self_intersections(&tris, &degenerate, &all_corners),
+        || self_intersections(&tris, &mesh.positions, &degenerate, &all_corners),
     );
     report.vertices = topo.vertex_count;
     for e in &topo.bad_edges {
@@ -333,6 +334,7 @@ fn is_degenerate(t: &[u32; 3], p: &[DVec3; 3], cross: DVec3, min_height: f64) ->
 /// same result for any thread count.
 fn self_intersections(
     tris: &[Option<[u32; 3]>],
+    positions: &[[f64; 3]],
     degenerate: &[bool],
     corners: &[[[f64; 3]; 3]],
 ) -> (Vec<PairIssue>, bool) {
@@ -340,7 +342,10 @@ fn self_intersections(
     // stop early on a hopeless mesh and still list the same pairs on every run.
     const TASKS_PER_ROUND: usize = 256;
     const TRIANGLES_PER_TASK: u32 = 2048;
-    let bvh = TriangleBvh::build(corners);
+    let (bvh, proven) = rayon::join(
+        || TriangleBvh::build(corners),
+        || fans::proven_vertices(tris, positions),
+    );
     let tested: Vec<bool> = (0..tris.len())
         .map(|i| tris[i].is_some() && !degenerate[i])
         .collect();
@@ -359,6 +364,7 @@ fn self_intersections(
                             &corners[i],
                             &tris[j].expect("in bvh"),
                             &corners[j],
+                            &proven,
                         )
                     {
                         hits.push((i, j));
@@ -390,7 +396,13 @@ fn centroid(c: &[[f64; 3]; 3]) -> [f64; 3] {
 }
 
 /// Decides one candidate pair by the vertices it shares.
-fn pair_intersects(t: &[u32; 3], tc: &[[f64; 3]; 3], u: &[u32; 3], uc: &[[f64; 3]; 3]) -> bool {
+fn pair_intersects(
+    t: &[u32; 3],
+    tc: &[[f64; 3]; 3],
+    u: &[u32; 3],
+    uc: &[[f64; 3]; 3],
+    proven: &[bool],
+) -> bool {
     // Corners in common, as (corner in t, corner in u); at most three.
     let mut shared = [(0usize, 0usize); 3];
     let mut n = 0;
@@ -406,6 +418,10 @@ fn pair_intersects(t: &[u32; 3], tc: &[[f64; 3]; 3], u: &[u32; 3], uc: &[[f64; 3
         0 => intersect::triangles_meet(tc, uc),
         1 => {
             let (a, b) = shared[0];
+            // The fan at the shared vertex is proven to meet itself only there (fans.rs).
+            if proven[t[a] as usize] {
+                return false;
+            }
             intersect::meet_beyond_corner(
                 &tc[a],
                 &tc[(a + 1) % 3],
@@ -417,6 +433,10 @@ fn pair_intersects(t: &[u32; 3], tc: &[[f64; 3]; 3], u: &[u32; 3], uc: &[[f64; 3
         2 => {
             let (a0, b0) = shared[0];
             let (a1, b1) = shared[1];
+            // Neighbours in a proven fan lie on either side of their edge (fans.rs).
+            if proven[t[a0] as usize] || proven[t[a1] as usize] {
+                return false;
+            }
             let ta = 3 - a0 - a1;
             let ub = 3 - b0 - b1;
             intersect::meet_beyond_edge(&tc[a0], &tc[a1], &tc[ta], &uc[ub])
