@@ -58,16 +58,26 @@ impl TriangleBvh {
     /// Builds the hierarchy over triangles given by their corners (triangle `i` is
     /// `corners[i]`). Triangles with a non-finite corner are left out.
     pub fn build(corners: &[[[f64; 3]; 3]]) -> TriangleBvh {
-        TriangleBvh::build_with(corners, super::OVERLAP_PLOC_MAX)
+        TriangleBvh::build_by(corners.len(), |i| corners[i])
     }
 
-    /// [`TriangleBvh::build`] with the size up to which obvhs builds the tree (above, the
+    /// [`TriangleBvh::build`] over triangles `0..n` whose corners `corners_of(i)` gives, for
+    /// callers that hold a shared vertex list rather than a copy of every triangle's corners.
+    pub fn build_by(n: usize, corners_of: impl Fn(usize) -> [[f64; 3]; 3] + Sync) -> TriangleBvh {
+        TriangleBvh::build_with(n, corners_of, super::OVERLAP_PLOC_MAX)
+    }
+
+    /// [`TriangleBvh::build_by`] with the size up to which obvhs builds the tree (above, the
     /// linear BVH does).
-    fn build_with(corners: &[[[f64; 3]; 3]], ploc_max: usize) -> TriangleBvh {
-        let boxes: Vec<Aabb3> = corners
-            .par_iter()
-            .map(|c| {
-                let b = triangle_box(c);
+    fn build_with(
+        n: usize,
+        corners_of: impl Fn(usize) -> [[f64; 3]; 3] + Sync,
+        ploc_max: usize,
+    ) -> TriangleBvh {
+        let boxes: Vec<Aabb3> = (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let b = triangle_box(&corners_of(i));
                 if b.min.is_finite() && b.max.is_finite() {
                     b
                 } else {
@@ -281,7 +291,7 @@ mod tests {
 
     fn self_join_matches_brute_force(ploc_max: usize) {
         let tris = scatter(900);
-        let bvh = TriangleBvh::build_with(&tris, ploc_max);
+        let bvh = TriangleBvh::build_with(tris.len(), |i| tris[i], ploc_max);
         let boxes: Vec<Aabb3> = tris.iter().map(triangle_box).collect();
         let brute: Vec<(u32, u32)> = (0..boxes.len() as u32)
             .flat_map(|i| ((i + 1)..boxes.len() as u32).map(move |j| (i, j)))

@@ -233,19 +233,14 @@ pub fn validate(mesh: &IndexedMesh) -> MeshReport {
 
     report.volume = six_volume / 6.0;
 
-    let all_corners: Vec<[[f64; 3]; 3]> = tris
-        .iter()
-        .enumerate()
-        .map(|(i, t)| match t {
-            Some(t) if !degenerate[i] => corners(t).map(|p| p.to_array()),
-            _ => [[f64::NAN; 3]; 3],
-        })
-        .collect();
+    let checked = Checked {
+        tris: &tris,
+        degenerate: &degenerate,
+        positions: &mesh.positions,
+    };
     // The topology (mostly sorting, one thread) alongside the pair tests (all threads).
-    let (topo, (pairs, truncated)) = rayon::join(
-        || Topology::build(&tris),
-        || self_intersections(&tris, &mesh.positions, &degenerate, &all_corners),
-    );
+    let (topo, (pairs, truncated)) =
+        rayon::join(|| Topology::build(&tris), || self_intersections(&checked));
     report.vertices = topo.vertex_count;
     for e in &topo.bad_edges {
         let issue = || EdgeIssue {
@@ -277,7 +272,7 @@ pub fn validate(mesh: &IndexedMesh) -> MeshReport {
     if manifold && !topo.shells.is_empty() {
         report.genus = Some(topo.shells.iter().map(|s| s.genus()).sum());
     }
-    report.inverted_shells = inverted_shells(&topo, &all_corners);
+    report.inverted_shells = inverted_shells(&topo, &checked);
     report
 }
 
@@ -329,26 +324,41 @@ fn is_degenerate(t: &[u32; 3], p: &[DVec3; 3], cross: DVec3, min_height: f64) ->
     collinear || cross.length() <= min_height * longest
 }
 
+/// The triangles the pair and shell checks read: over welded vertex ids, with their
+/// degeneracy (a degenerate triangle is reported as such, not paired).
+struct Checked<'a> {
+    tris: &'a [Option<[u32; 3]>],
+    degenerate: &'a [bool],
+    positions: &'a [[f64; 3]],
+}
+
+impl Checked<'_> {
+    /// The corners of triangle `i`; `None` if it is invalid or degenerate.
+    fn corners(&self, i: usize) -> Option<[[f64; 3]; 3]> {
+        match self.tris[i] {
+            Some(t) if !self.degenerate[i] => Some(t.map(|v| self.positions[v as usize])),
+            _ => None,
+        }
+    }
+}
+
 /// Exact self-intersection test of all candidate pairs (the triangle tree joined with
 /// itself), in rounds of tasks so that listing can stop at [`MAX_LISTED_PAIRS`] with the
 /// same result for any thread count.
-fn self_intersections(
-    tris: &[Option<[u32; 3]>],
-    positions: &[[f64; 3]],
-    degenerate: &[bool],
-    corners: &[[[f64; 3]; 3]],
-) -> (Vec<PairIssue>, bool) {
+fn self_intersections(checked: &Checked<'_>) -> (Vec<PairIssue>, bool) {
+    let (tris, positions) = (checked.tris, checked.positions);
     // Tasks of the self-join, a fixed number at a time in parallel, so that the check can
     // stop early on a hopeless mesh and still list the same pairs on every run.
     const TASKS_PER_ROUND: usize = 256;
     const TRIANGLES_PER_TASK: u32 = 2048;
     let (bvh, proven) = rayon::join(
-        || TriangleBvh::build(corners),
+        || {
+            TriangleBvh::build_by(tris.len(), |i| {
+                checked.corners(i).unwrap_or([[f64::NAN; 3]; 3])
+            })
+        },
         || fans::proven_vertices(tris, positions),
     );
-    let tested: Vec<bool> = (0..tris.len())
-        .map(|i| tris[i].is_some() && !degenerate[i])
-        .collect();
     let mut found: Vec<(usize, usize)> = Vec::new();
     let mut stopped = false;
     for round in bvh.pair_tasks(TRIANGLES_PER_TASK).chunks(TASKS_PER_ROUND) {
@@ -358,15 +368,9 @@ fn self_intersections(
                 let mut hits = Vec::new();
                 bvh.for_each_pair(task, |a, b| {
                     let (i, j) = (a.min(b) as usize, a.max(b) as usize);
-                    if tested[i]
-                        && pair_intersects(
-                            &tris[i].expect("tested"),
-                            &corners[i],
-                            &tris[j].expect("in bvh"),
-                            &corners[j],
-                            &proven,
-                        )
-                    {
+                    // Both are in the tree, so neither is invalid or degenerate.
+                    let (t, u) = (tris[i].expect("in bvh"), tris[j].expect("in bvh"));
+                    if pair_intersects(&t, &u, positions, &proven) {
                         hits.push((i, j));
                     }
                 });
@@ -385,7 +389,7 @@ fn self_intersections(
         .into_iter()
         .map(|(i, j)| PairIssue {
             triangles: [i, j],
-            at: centroid(&corners[i]),
+            at: centroid(&checked.corners(i).expect("in bvh")),
         })
         .collect();
     (issues, stopped)
@@ -396,13 +400,10 @@ fn centroid(c: &[[f64; 3]; 3]) -> [f64; 3] {
 }
 
 /// Decides one candidate pair by the vertices it shares.
-fn pair_intersects(
-    t: &[u32; 3],
-    tc: &[[f64; 3]; 3],
-    u: &[u32; 3],
-    uc: &[[f64; 3]; 3],
-    proven: &[bool],
-) -> bool {
+fn pair_intersects(t: &[u32; 3], u: &[u32; 3], positions: &[[f64; 3]], proven: &[bool]) -> bool {
+    // Gathered only for the pairs the fan proofs leave open (a copy of every triangle's
+    // corners was the validator's largest array).
+    let corners = |t: &[u32; 3]| t.map(|v| positions[v as usize]);
     // Corners in common, as (corner in t, corner in u); at most three.
     let mut shared = [(0usize, 0usize); 3];
     let mut n = 0;
@@ -415,13 +416,14 @@ fn pair_intersects(
         }
     }
     match n {
-        0 => intersect::triangles_meet(tc, uc),
+        0 => intersect::triangles_meet(&corners(t), &corners(u)),
         1 => {
             let (a, b) = shared[0];
             // The fan at the shared vertex is proven to meet itself only there (fans.rs).
             if proven[t[a] as usize] {
                 return false;
             }
+            let (tc, uc) = (corners(t), corners(u));
             intersect::meet_beyond_corner(
                 &tc[a],
                 &tc[(a + 1) % 3],
@@ -437,6 +439,7 @@ fn pair_intersects(
             if proven[t[a0] as usize] || proven[t[a1] as usize] {
                 return false;
             }
+            let (tc, uc) = (corners(t), corners(u));
             let ta = 3 - a0 - a1;
             let ub = 3 - b0 - b1;
             intersect::meet_beyond_edge(&tc[a0], &tc[a1], &tc[ta], &uc[ub])
@@ -447,7 +450,7 @@ fn pair_intersects(
 }
 
 /// Closed shells whose signed volume has the wrong sign for their nesting depth.
-fn inverted_shells(topo: &Topology, corners: &[[[f64; 3]; 3]]) -> Vec<ShellIssue> {
+fn inverted_shells(topo: &Topology, checked: &Checked<'_>) -> Vec<ShellIssue> {
     struct Closed {
         shell: usize,
         volume: f64,
@@ -466,10 +469,9 @@ fn inverted_shells(topo: &Topology, corners: &[[[f64; 3]; 3]]) -> Vec<ShellIssue
             // Any fixed point works for a closed shell; one of its corners keeps it local.
             let mut origin: Option<DVec3> = None;
             for &i in &s.triangles {
-                let c = corners[i];
-                if c[0][0].is_nan() {
+                let Some(c) = checked.corners(i) else {
                     continue;
-                }
+                };
                 let [a, b, d] = c.map(DVec3::from_array);
                 let o = *origin.get_or_insert(a);
                 volume += (a - o).dot((b - o).cross(d - o));
@@ -496,7 +498,7 @@ fn inverted_shells(topo: &Topology, corners: &[[[f64; 3]; 3]]) -> Vec<ShellIssue
                 .iter()
                 .filter(|o| o.shell != s.shell && o.lo.cmple(p).all() && p.cmple(o.hi).all())
                 .filter(|o| {
-                    let w = winding_number(p, &topo.shells[o.shell].triangles, corners);
+                    let w = winding_number(p, &topo.shells[o.shell].triangles, checked);
                     w.abs() > 0.5
                 })
                 .count();
@@ -512,13 +514,12 @@ fn inverted_shells(topo: &Topology, corners: &[[[f64; 3]; 3]]) -> Vec<ShellIssue
 }
 
 /// Generalized winding number of `p` with respect to the listed triangles.
-fn winding_number(p: DVec3, triangles: &[usize], corners: &[[[f64; 3]; 3]]) -> f64 {
+fn winding_number(p: DVec3, triangles: &[usize], checked: &Checked<'_>) -> f64 {
     let mut sum = 0.0;
     for &i in triangles {
-        let c = corners[i];
-        if c[0][0].is_nan() {
+        let Some(c) = checked.corners(i) else {
             continue;
-        }
+        };
         let [a, b, d] = c.map(|q| DVec3::from_array(q) - p);
         let (la, lb, ld) = (a.length(), b.length(), d.length());
         let num = a.dot(b.cross(d));
