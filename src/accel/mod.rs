@@ -91,10 +91,6 @@ struct Node {
     count: u32,
 }
 
-/// The most boxes the mesh validator's overlap tree gives to obvhs' PLOC builder
-/// ([`Bvh::build_for_overlap`]).
-pub const OVERLAP_PLOC_MAX: usize = 1 << 20;
-
 /// A binary BVH over numbered boxes (items `0..n`).
 #[derive(Debug, Clone, Default)]
 pub struct Bvh {
@@ -125,17 +121,13 @@ impl Bvh {
     }
 
     /// A hierarchy for overlap queries, built once per query set (a mesh's triangles for
-    /// its self-intersection test). Takes the boxes (the tree keeps them). Up to `ploc_max`
-    /// boxes ([`OVERLAP_PLOC_MAX`] for the validator): obvhs' fast preset, whose trees are tighter where box
-    /// sizes vary widely (the Menger sponge's mesh: 20 % faster overlap tests than the
-    /// linear BVH's); beyond, the linear BVH ([`radix`]), whose build needs a fraction of
-    /// PLOC's memory (gigabytes at ten million boxes).
-    pub fn build_for_overlap(boxes: Vec<Aabb3>, max_per_leaf: u32, ploc_max: usize) -> Bvh {
-        if boxes.len() <= ploc_max {
-            Bvh::build_with(&boxes, max_per_leaf, BvhBuildParams::fast_build())
-        } else {
-            radix::build(boxes, max_per_leaf)
-        }
+    /// its self-intersection test). Takes the boxes (the tree keeps them). The linear BVH
+    /// ([`radix`]): obvhs' PLOC preset built trees of the same use for the validator's
+    /// self-join at several times the cost (39 k triangles of a torus: 11-49 ms against
+    /// 4-9 ms; 770 k of the Menger sponge: 290-540 ms against 60-80 ms) and with gigabytes
+    /// of scratch at ten million boxes.
+    pub fn build_for_overlap(boxes: Vec<Aabb3>, max_per_leaf: u32) -> Bvh {
+        radix::build(boxes, max_per_leaf)
     }
 
     fn build_with(boxes: &[Aabb3], max_per_leaf: u32, mut params: BvhBuildParams) -> Bvh {

@@ -4,10 +4,11 @@
 //! Construction of BVHs, Octrees, and k-d Trees", 2012), with boxes refitted in `f64` from
 //! the callers' boxes.
 //!
-//! For the self-join of ten million mesh triangles this replaces obvhs' PLOC build: that
-//! build needed several gigabytes of scratch (nodes of f32 boxes over its passes), and on
-//! the development VM every fresh gigabyte costs about half a second of page zeroing. This
-//! one needs a key and an index per box besides the tree, sorts once (in parallel), and
+//! For the self-join of a mesh's triangles this replaces obvhs' PLOC build, at every size
+//! several times faster ([`super::Bvh::build_for_overlap`]); at ten million that build
+//! needed several gigabytes of scratch (nodes of f32 boxes over its passes), and on the
+//! development VM every fresh gigabyte costs about half a second of page zeroing. This one
+//! needs a key and an index per box besides the tree, sorts once (in parallel), and
 //! gives trees of the same use for overlap queries on surface meshes, whose triangles are
 //! small and evenly spread. Ray queries keep obvhs' trees ([`super::Bvh::build`]).
 //!

@@ -64,16 +64,6 @@ impl TriangleBvh {
     /// [`TriangleBvh::build`] over triangles `0..n` whose corners `corners_of(i)` gives, for
     /// callers that hold a shared vertex list rather than a copy of every triangle's corners.
     pub fn build_by(n: usize, corners_of: impl Fn(usize) -> [[f64; 3]; 3] + Sync) -> TriangleBvh {
-        TriangleBvh::build_with(n, corners_of, super::OVERLAP_PLOC_MAX)
-    }
-
-    /// [`TriangleBvh::build_by`] with the size up to which obvhs builds the tree (above, the
-    /// linear BVH does).
-    fn build_with(
-        n: usize,
-        corners_of: impl Fn(usize) -> [[f64; 3]; 3] + Sync,
-        ploc_max: usize,
-    ) -> TriangleBvh {
         let boxes: Vec<Aabb3> = (0..n)
             .into_par_iter()
             .map(|i| {
@@ -86,7 +76,7 @@ impl TriangleBvh {
             })
             .collect();
         TriangleBvh {
-            bvh: Bvh::build_for_overlap(boxes, TRIANGLES_PER_LEAF, ploc_max),
+            bvh: Bvh::build_for_overlap(boxes, TRIANGLES_PER_LEAF),
         }
     }
 
@@ -283,15 +273,8 @@ mod tests {
 
     #[test]
     fn the_self_join_visits_each_meeting_pair_once() {
-        // Both trees: obvhs' (small meshes) and the linear BVH (large ones).
-        for ploc_max in [usize::MAX, 0] {
-            self_join_matches_brute_force(ploc_max);
-        }
-    }
-
-    fn self_join_matches_brute_force(ploc_max: usize) {
         let tris = scatter(900);
-        let bvh = TriangleBvh::build_with(tris.len(), |i| tris[i], ploc_max);
+        let bvh = TriangleBvh::build(&tris);
         let boxes: Vec<Aabb3> = tris.iter().map(triangle_box).collect();
         let brute: Vec<(u32, u32)> = (0..boxes.len() as u32)
             .flat_map(|i| ((i + 1)..boxes.len() as u32).map(move |j| (i, j)))
@@ -316,9 +299,9 @@ mod tests {
             assert_eq!(
                 all,
                 found.len(),
-                "a pair was visited twice (tasks of {items}, PLOC up to {ploc_max})"
+                "a pair was visited twice (tasks of {items})"
             );
-            assert_eq!(found, brute, "tasks of {items}, PLOC up to {ploc_max}");
+            assert_eq!(found, brute, "tasks of {items}");
         }
     }
 }
