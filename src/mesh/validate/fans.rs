@@ -255,13 +255,8 @@ mod tests {
     /// pair meeting beyond the vertex; and it holds on most gentle fans.
     #[test]
     fn the_proof_never_holds_where_the_exact_test_finds_a_meeting_pair() {
-        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::trace::test_rng::Rng(0x9e37_79b9_7f4a_7c15);
+        let mut next = || rng.f64();
         let (mut proven, mut gentle_proven, mut meeting) = (0, 0, 0);
         for case in 0..4000 {
             let wild = case % 2 == 1;
