@@ -65,13 +65,14 @@ pub fn mesh_chunk(
     let crossings: Vec<EdgeCrossing> = quads
         .par_iter()
         .map(|q| {
-            let mut end = q.start;
-            end[q.axis] += 1;
+            let start = q.start();
+            let mut end = start;
+            end[q.axis()] += 1;
             refine::edge_crossing_of(
                 tracer,
                 field,
                 only,
-                grid.point(q.start),
+                grid.point(start),
                 grid.point(end),
                 q.start_inside,
             )

@@ -73,7 +73,7 @@ use crate::csg::LoweredTree;
 use crate::sdf::DistanceField;
 use crate::trace::{TraceError, Tracer};
 use chunk::ChunkResult;
-use grid::{CHUNK, Grid, edge_key, key_point};
+use grid::{CHUNK, Grid, key_point};
 use local_field::LocalField;
 use topology::SheetTable;
 
@@ -357,7 +357,7 @@ fn assemble(
     let mut edges: Vec<(u64, u32)> = quads
         .par_iter()
         .enumerate()
-        .map(|(i, q)| (edge_key(q.start, q.axis), i as u32))
+        .map(|(i, q)| (q.edge, i as u32))
         .collect();
     edges.par_sort_unstable();
     seeds.par_sort_unstable();

@@ -16,20 +16,32 @@ use fast_surface_nets::ndshape::RuntimeShape;
 use fast_surface_nets::{SurfaceNetsBuffer, surface_nets};
 use std::cell::RefCell;
 
-use super::grid::{edge_key, vertex_key};
+use super::grid::{edge_key, key_point, vertex_key};
 use super::sparse::{ChunkSamples, SIDE, global_sample, linear};
 use super::topology::{SheetTable, edge_index};
 
 /// One quad of the dual mesh: the grid edge it crosses and its four vertices.
 #[derive(Debug, Clone, Copy)]
 pub struct RawQuad {
-    /// The edge's global sample at its start and its axis.
-    pub start: [i64; 3],
-    pub axis: usize,
+    /// The key of the grid edge ([`edge_key`]): its start sample and axis, packed (48
+    /// bytes a quad instead of 72, for the millions a large model holds twice over).
+    pub edge: u64,
     /// The start of the edge is inside (the quad faces +axis).
     pub start_inside: bool,
     /// Vertex keys, counter-clockwise seen from outside.
     pub ring: [u64; 4],
+}
+
+impl RawQuad {
+    /// The edge's global sample at its start.
+    pub fn start(&self) -> [i64; 3] {
+        key_point(self.edge >> 2)
+    }
+
+    /// The edge's axis.
+    pub fn axis(&self) -> usize {
+        (self.edge & 3) as usize
+    }
 }
 
 /// A surface vertex: its key and the corner configuration of its cell.
@@ -127,19 +139,13 @@ pub fn chunk_quads(
                 ring.reverse();
             }
             quads.push(RawQuad {
-                start: global_sample(coord, start),
-                axis: a,
+                edge: edge_key(global_sample(coord, start), a),
                 start_inside,
                 ring,
             });
         }
         (quads, seeds)
     })
-}
-
-/// The key of a quad's edge.
-pub fn quad_edge_key(q: &RawQuad) -> u64 {
-    edge_key(q.start, q.axis)
 }
 
 /// Same-sign edges starting in the chunk's own cells (global samples `coord·C ..
