@@ -43,7 +43,7 @@ use rayon::prelude::*;
 
 use super::IndexedMesh;
 use crate::accel::triangles::TriangleBvh;
-use topology::{EdgeKind, Topology};
+use topology::{CornersByVertex, EdgeKind, Topology};
 
 /// Self-intersecting pairs beyond this many are not listed (a hopeless mesh would
 /// otherwise need memory quadratic in its size); the report says it stopped.
@@ -239,8 +239,13 @@ pub fn validate(mesh: &IndexedMesh) -> MeshReport {
         positions: &mesh.positions,
     };
     // The topology (mostly sorting, one thread) alongside the pair tests (all threads).
-    let (topo, (pairs, truncated)) =
-        rayon::join(|| Topology::build(&tris), || self_intersections(&checked));
+    // The corners at each vertex, counted once for the topology and the fan proofs.
+    let usable = topology::usable(&tris);
+    let by_vertex = CornersByVertex::new(&usable);
+    let (topo, (pairs, truncated)) = rayon::join(
+        || Topology::build(&usable, &by_vertex),
+        || self_intersections(&checked, &usable, &by_vertex),
+    );
     report.vertices = topo.vertex_count;
     for e in &topo.bad_edges {
         let issue = || EdgeIssue {
@@ -345,7 +350,11 @@ impl Checked<'_> {
 /// Exact self-intersection test of all candidate pairs (the triangle tree joined with
 /// itself), in rounds of tasks so that listing can stop at [`MAX_LISTED_PAIRS`] with the
 /// same result for any thread count.
-fn self_intersections(checked: &Checked<'_>) -> (Vec<PairIssue>, bool) {
+fn self_intersections(
+    checked: &Checked<'_>,
+    usable: &[Option<[u32; 3]>],
+    by_vertex: &CornersByVertex,
+) -> (Vec<PairIssue>, bool) {
     let (tris, positions) = (checked.tris, checked.positions);
     // Tasks of the self-join, a fixed number at a time in parallel, so that the check can
     // stop early on a hopeless mesh and still list the same pairs on every run.
@@ -357,7 +366,7 @@ fn self_intersections(checked: &Checked<'_>) -> (Vec<PairIssue>, bool) {
                 checked.corners(i).unwrap_or([[f64::NAN; 3]; 3])
             })
         },
-        || fans::proven_vertices(tris, positions),
+        || fans::proven_vertices(usable, by_vertex, positions),
     );
     let mut found: Vec<(usize, usize)> = Vec::new();
     let mut stopped = false;

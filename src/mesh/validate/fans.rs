@@ -26,52 +26,32 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
+use super::topology::CornersByVertex;
+
 /// Fans with more triangles than this are left to the pair tests (a fixed stack buffer;
 /// a regular mesh has about six per vertex).
 const MAX_FAN: usize = 32;
 
-/// `proven[v]`: every two triangles of `tris` that share vertex `v` meet only at `v` and
+/// `proven[v]`: every two triangles of `usable` that share vertex `v` meet only at `v` and
 /// at the edge they share, if any.
-/// `tris` are over welded vertex ids (indices into `positions`); `None` for triangles
-/// left out of the checks, which leave their vertices unproven.
-pub(super) fn proven_vertices(tris: &[Option<[u32; 3]>], positions: &[[f64; 3]]) -> Vec<bool> {
-    let (offsets, incident) = incidence(tris, positions.len());
+/// `usable` are over welded vertex ids (indices into `positions`), `None` for triangles
+/// left out of the checks (invalid, or repeating a vertex), and `by_vertex` their corners.
+pub(super) fn proven_vertices(
+    usable: &[Option<[u32; 3]>],
+    by_vertex: &CornersByVertex,
+    positions: &[[f64; 3]],
+) -> Vec<bool> {
     (0..positions.len())
         .into_par_iter()
         .with_min_len(4096)
         .map(|v| {
-            let fan = &incident[offsets[v] as usize..offsets[v + 1] as usize];
-            fan_is_proven(v as u32, fan, tris, positions)
+            v < by_vertex.vertices() && fan_is_proven(v as u32, by_vertex.at(v), usable, positions)
         })
         .collect()
 }
 
-/// The triangles at each vertex: `incident[offsets[v]..offsets[v + 1]]`.
-fn incidence(tris: &[Option<[u32; 3]>], vertices: usize) -> (Vec<u32>, Vec<u32>) {
-    let mut offsets = vec![0u32; vertices + 1];
-    for t in tris.iter().flatten() {
-        for &v in t {
-            offsets[v as usize + 1] += 1;
-        }
-    }
-    for v in 0..vertices {
-        offsets[v + 1] += offsets[v];
-    }
-    let mut fill = offsets.clone();
-    let mut incident = vec![0u32; offsets[vertices] as usize];
-    for (i, t) in tris.iter().enumerate() {
-        let Some(t) = t else { continue };
-        for &v in t {
-            let slot = &mut fill[v as usize];
-            incident[*slot as usize] = i as u32;
-            *slot += 1;
-        }
-    }
-    (offsets, incident)
-}
-
-/// The proof of the module docs for vertex `p` and its triangles `fan`.
-fn fan_is_proven(p: u32, fan: &[u32], tris: &[Option<[u32; 3]>], positions: &[[f64; 3]]) -> bool {
+/// The proof of the module docs for vertex `p` and its corners `fan` (`3·triangle + k`).
+fn fan_is_proven(p: u32, fan: &[u32], usable: &[Option<[u32; 3]>], positions: &[[f64; 3]]) -> bool {
     let k = fan.len();
     if !(3..=MAX_FAN).contains(&k) {
         return false;
@@ -80,17 +60,11 @@ fn fan_is_proven(p: u32, fan: &[u32], tris: &[Option<[u32; 3]>], positions: &[[f
     let mut normal = DVec3::ZERO;
     let at = |v: u32| DVec3::from_array(positions[v as usize]);
     let pp = at(p);
-    for (w, &t) in wedges.iter_mut().zip(fan) {
-        let Some(tri) = tris[t as usize] else {
-            return false;
-        };
-        let Some(i) = tri.iter().position(|&v| v == p) else {
-            return false;
-        };
-        let (a, b) = (tri[(i + 1) % 3], tri[(i + 2) % 3]);
-        if a == p || b == p || a == b {
-            return false;
-        }
+    for (w, &c) in wedges.iter_mut().zip(fan) {
+        let (tri, i) = ((c / 3) as usize, (c % 3) as usize);
+        let t = usable[tri].expect("corners come from usable triangles");
+        // Distinct corners (usable triangles): the wedge runs from `a` to `b` around `p`.
+        let (a, b) = (t[(i + 1) % 3], t[(i + 2) % 3]);
         *w = (a, b);
         normal += (at(a) - pp).cross(at(b) - pp);
     }
@@ -150,6 +124,14 @@ mod tests {
     use super::super::intersect::{meet_beyond_corner, meet_beyond_edge};
     use super::*;
 
+    /// Whether vertex 0 (the fan's centre) is proven, through the same incidence as
+    /// `validate`.
+    fn proven_at_centre(tris: &[Option<[u32; 3]>], positions: &[[f64; 3]]) -> bool {
+        let usable = super::super::topology::usable(tris);
+        let by_vertex = CornersByVertex::new(&usable);
+        proven_vertices(&usable, &by_vertex, positions)[0]
+    }
+
     /// A fan around vertex 0 at the origin: ring vertices 1..=n at the given points,
     /// triangles (0, i, i+1) cyclically.
     fn fan(ring: &[[f64; 3]]) -> (Vec<Option<[u32; 3]>>, Vec<[f64; 3]>) {
@@ -173,10 +155,10 @@ mod tests {
     fn a_flat_or_gently_curved_fan_is_proven_either_way_round() {
         for lift in [0.0, -0.3, 0.4] {
             let (tris, positions) = fan(&ring(7, |i, _| lift * (1.0 + 0.1 * i as f64)));
-            assert!(proven_vertices(&tris, &positions)[0], "lift {lift}");
+            assert!(proven_at_centre(&tris, &positions), "lift {lift}");
             let flipped: Vec<_> = tris.iter().map(|t| t.map(|[a, b, c]| [a, c, b])).collect();
             assert!(
-                proven_vertices(&flipped, &positions)[0],
+                proven_at_centre(&flipped, &positions),
                 "lift {lift}, flipped"
             );
         }
@@ -194,7 +176,7 @@ mod tests {
             })
             .collect();
         let (tris, positions) = fan(&ring);
-        assert!(!proven_vertices(&tris, &positions)[0]);
+        assert!(!proven_at_centre(&tris, &positions));
         let pairs = pairs_meeting_beyond_shared(&tris, &positions, 0);
         assert!(pairs > 0, "the doubly wound fan does intersect");
     }
@@ -206,16 +188,16 @@ mod tests {
         let up = ring(6, |_, _| -0.5);
         positions.extend_from_slice(&up);
         tris.extend((0..6u32).map(|i| Some([0, (i + 1) % 6 + 7, i + 7])));
-        assert!(!proven_vertices(&tris, &positions)[0], "pinched");
+        assert!(!proven_at_centre(&tris, &positions), "pinched");
         // An open fan (a boundary vertex).
         let (mut tris, positions) = fan(&ring(6, |_, _| 0.0));
         tris.pop();
-        assert!(!proven_vertices(&tris, &positions)[0], "open");
+        assert!(!proven_at_centre(&tris, &positions), "open");
         // A wedge folded over its neighbours: a ring point pulled across the centre.
         let mut r = ring(8, |_, _| 0.0);
         r[3] = [-0.2, -0.9, 0.05];
         let (tris, positions) = fan(&r);
-        assert!(!proven_vertices(&tris, &positions)[0], "folded");
+        assert!(!proven_at_centre(&tris, &positions), "folded");
     }
 
     /// Pairs of the fan's triangles that meet beyond the vertex or edge they share, by the
@@ -274,7 +256,7 @@ mod tests {
                 r[k] = [-r[k][0] * 0.5, -r[k][1] * 0.5, r[k][2]];
             }
             let (tris, positions) = fan(&r);
-            let ok = proven_vertices(&tris, &positions)[0];
+            let ok = proven_at_centre(&tris, &positions);
             let meets = pairs_meeting_beyond_shared(&tris, &positions, 0);
             meeting += usize::from(meets > 0);
             if ok {

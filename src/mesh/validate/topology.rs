@@ -75,15 +75,23 @@ impl UnionFind {
     }
 }
 
+/// The triangles the topology and the fan proofs read: `tris` with those that repeat a
+/// vertex left out (`None`), which name no edge or fan of their own.
+pub(super) fn usable(tris: &[Option<[u32; 3]>]) -> Vec<Option<[u32; 3]>> {
+    tris.iter()
+        .map(|t| t.filter(|t| t[0] != t[1] && t[1] != t[2] && t[2] != t[0]))
+        .collect()
+}
+
 /// The corners (`3·triangle + k`) at each vertex: `corners[start[v]..start[v + 1]]`, by
-/// increasing corner.
-struct CornersByVertex {
+/// increasing corner. Built once and read by both the topology and the fan proofs.
+pub(super) struct CornersByVertex {
     start: Vec<u32>,
     corners: Vec<u32>,
 }
 
 impl CornersByVertex {
-    fn new(tris: &[Option<[u32; 3]>]) -> CornersByVertex {
+    pub(super) fn new(tris: &[Option<[u32; 3]>]) -> CornersByVertex {
         let vertices = tris.iter().flatten().flatten().max().map_or(0, |&v| v + 1);
         let mut start = vec![0u32; vertices as usize + 1];
         for t in tris.iter().flatten() {
@@ -106,11 +114,11 @@ impl CornersByVertex {
         CornersByVertex { start, corners }
     }
 
-    fn vertices(&self) -> usize {
+    pub(super) fn vertices(&self) -> usize {
         self.start.len() - 1
     }
 
-    fn at(&self, v: usize) -> &[u32] {
+    pub(super) fn at(&self, v: usize) -> &[u32] {
         &self.corners[self.start[v] as usize..self.start[v + 1] as usize]
     }
 }
@@ -126,16 +134,11 @@ struct Side {
 }
 
 impl Topology {
-    /// `tris` over welded vertices; `None` for invalid triangles. Fewer than 2³²/3
-    /// triangles (corners are numbered in `u32`).
-    pub(super) fn build(tris: &[Option<[u32; 3]>]) -> Topology {
-        let usable: Vec<Option<[u32; 3]>> = tris
-            .iter()
-            .map(|t| t.filter(|t| t[0] != t[1] && t[1] != t[2] && t[2] != t[0]))
-            .collect();
-        let by_vertex = CornersByVertex::new(&usable);
-        let mut shells_uf = UnionFind::new(tris.len());
-        let mut fans_uf = UnionFind::new(tris.len() * 3);
+    /// `usable` from [`usable`] over welded vertices (`None` for invalid triangles),
+    /// `by_vertex` its corners. Fewer than 2³²/3 triangles (corners are numbered in `u32`).
+    pub(super) fn build(usable: &[Option<[u32; 3]>], by_vertex: &CornersByVertex) -> Topology {
+        let mut shells_uf = UnionFind::new(usable.len());
+        let mut fans_uf = UnionFind::new(usable.len() * 3);
         let mut bad_edges = Vec::new();
         // Per edge, in order: a triangle of it (all its triangles end up in one shell).
         let mut edge_triangle: Vec<u32> = Vec::new();
@@ -173,7 +176,7 @@ impl Topology {
                     _ => EdgeKind::NonManifold,
                 };
                 if group.len() == 2 {
-                    join_fans(&mut fans_uf, &usable, hi, group[0], group[1]);
+                    join_fans(&mut fans_uf, usable, hi, group[0], group[1]);
                 } else if group.len() > 2 {
                     on_bad_edge.extend([lo as u32, hi]);
                 }
@@ -194,7 +197,7 @@ impl Topology {
         on_bad_edge.sort_unstable();
         on_bad_edge.dedup();
 
-        let (mut shells, shell_of_tri) = number_shells(&usable, &mut shells_uf);
+        let (mut shells, shell_of_tri) = number_shells(usable, &mut shells_uf);
         for &t in &edge_triangle {
             shells[shell_of_tri[t as usize] as usize].edges += 1;
         }
