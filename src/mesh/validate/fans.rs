@@ -1,5 +1,5 @@
 //! Vertices whose fan is proven free of self-intersections, so that the pair test can skip
-//! every pair of triangles that shares that vertex (64.7 of the 66.4 million candidate
+//! every pair of triangles that shares that vertex (64.6 of the 66.3 million candidate
 //! pairs of the ten-million-triangle sphere grid share one or two vertices).
 //!
 //! The proof, per vertex `p` with incident triangles `(p, aᵢ, bᵢ)` (rotated so that `p`
