@@ -12,13 +12,14 @@
 //! Throughput is reported as elements (rays) per second. Also timed: all intervals per ray
 //! (`intervals`, the path volume integration takes), shadow-style `occluded` queries, and
 //! the closest hit by Kensler's single-hit state tables (`closest_hit_single`,
-//! `csgkit::trace::kensler`) beside the interval one.
+//! `csgkit::trace::kensler`) beside the interval one, and the closest hits of each row in
+//! packets of four rays (`closest_hits`, `Tracer::closest_hits`: the same hits).
 //! Run with `cargo bench --bench trace`.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use csgkit::bench::{
-    MODELS, OrthoView, ViewDirection, frame_hits, frame_hits_single, frame_intervals,
-    frame_occluded,
+    MODELS, OrthoView, ViewDirection, frame_hits, frame_hits_packets, frame_hits_single,
+    frame_intervals, frame_occluded,
 };
 use csgkit::trace::Tracer;
 use std::hint::black_box;
@@ -33,6 +34,7 @@ fn bench(c: &mut Criterion) {
         .collect();
     for (kind, f) in [
         ("closest_hit", frame_hits as fn(&Tracer, &OrthoView) -> u64),
+        ("closest_hits", frame_hits_packets),
         ("closest_hit_single", frame_hits_single),
         ("intervals", frame_intervals),
         ("occluded", frame_occluded),

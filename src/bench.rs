@@ -143,6 +143,9 @@ pub enum Kernel {
     Intervals,
     /// [`Tracer::closest_hit_single`]: Kensler's single-hit state tables.
     SingleHit,
+    /// [`Tracer::closest_hits`]: each row in packets of four neighbouring rays (the same
+    /// hits as [`Kernel::Intervals`]).
+    Packets,
 }
 
 /// Traces one frame, the closest hit per pixel, rows in parallel; returns how many hit.
@@ -156,8 +159,27 @@ pub fn frame_hits_single(tracer: &Tracer, view: &OrthoView) -> u64 {
     frame_hits_with(tracer, view, Kernel::SingleHit)
 }
 
+/// As [`frame_hits`] in packets of four rays ([`Kernel::Packets`]).
+pub fn frame_hits_packets(tracer: &Tracer, view: &OrthoView) -> u64 {
+    frame_hits_with(tracer, view, Kernel::Packets)
+}
+
 /// As [`frame_hits`] with the given kernel.
 pub fn frame_hits_with(tracer: &Tracer, view: &OrthoView, kernel: Kernel) -> u64 {
+    if kernel == Kernel::Packets {
+        return (0..view.n)
+            .into_par_iter()
+            .map_init(
+                || (Vec::new(), Vec::new()),
+                |(rays, hits), j| {
+                    rays.clear();
+                    rays.extend((0..view.n).map(|i| view.ray(i, j)));
+                    tracer.closest_hits(rays, 0.0, f64::INFINITY, hits);
+                    hits.iter().filter(|h| h.is_some()).count() as u64
+                },
+            )
+            .sum();
+    }
     (0..view.n)
         .into_par_iter()
         .map(|j| {
@@ -167,6 +189,7 @@ pub fn frame_hits_with(tracer: &Tracer, view: &OrthoView, kernel: Kernel) -> u64
                     match kernel {
                         Kernel::Intervals => tracer.closest_hit(&ray, 0.0, f64::INFINITY),
                         Kernel::SingleHit => tracer.closest_hit_single(&ray, 0.0, f64::INFINITY),
+                        Kernel::Packets => unreachable!("traced above"),
                     }
                     .is_some()
                 })

@@ -155,3 +155,38 @@ fn bench_trace_prints_a_table_with_the_machine_and_goals() {
     let bad = csgkit(&["bench", "trace", "--size", "0"]);
     assert_eq!(bad.status.code(), Some(2));
 }
+
+/// The three kernels trace the same hits: packets of four rays (the default), one ray at a
+/// time through interval lists, and Kensler's single-hit tables, on the oblique view, where
+/// the dice's packets are decided in lanes (down the z axis every direction has two zero
+/// components, and the lanes leave those rays to `closest_hit`).
+#[test]
+fn bench_trace_kernels_agree_on_every_hit_count() {
+    let hits = |kernel: &str| -> Vec<u64> {
+        let out = csgkit(&[
+            "bench",
+            "trace",
+            "--size",
+            "256",
+            "--min-seconds",
+            "0",
+            "--json",
+            "--kernel",
+            kernel,
+        ]);
+        assert_eq!(out.status.code(), Some(0), "{kernel}");
+        let j: Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(j["kernel"], kernel);
+        j["models"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|m| m["hits_per_frame"].as_u64().unwrap())
+            .collect()
+    };
+    let packets = hits("packets");
+    assert_eq!(packets.len(), 4);
+    assert!(packets.iter().all(|&h| h > 256 * 256 / 20), "{packets:?}");
+    assert_eq!(packets, hits("intervals"));
+    assert_eq!(packets, hits("single-hit"));
+}

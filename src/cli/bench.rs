@@ -32,9 +32,11 @@ pub struct TraceArgs {
     /// where the hit fraction is the area of the model's shadow on the xy plane).
     #[arg(long, value_enum, default_value_t = View::Oblique)]
     pub view: View,
-    /// How the closest hit is found: `intervals` (interval lists through the boolean
-    /// nodes, what `Tracer::closest_hit` does) or `single-hit` (Kensler's state tables).
-    #[arg(long, value_enum, default_value_t = KernelArg::Intervals)]
+    /// How the closest hit is found: `packets` (`Tracer::closest_hits`: four neighbouring
+    /// rays at a time where the tree allows it, else ray by ray; the same hits),
+    /// `intervals` (one ray at a time: interval lists through the boolean nodes, what
+    /// `Tracer::closest_hit` does) or `single-hit` (Kensler's state tables).
+    #[arg(long, value_enum, default_value_t = KernelArg::Packets)]
     pub kernel: KernelArg,
     /// Time only this model (`sphere`, `dice`, `spheres_1000` or `menger3`), e.g. to read
     /// one model's CPU time off `/usr/bin/time`.
@@ -57,6 +59,7 @@ pub enum View {
 
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
 pub enum KernelArg {
+    Packets,
     Intervals,
     SingleHit,
 }
@@ -64,6 +67,7 @@ pub enum KernelArg {
 impl KernelArg {
     fn kernel(self) -> Kernel {
         match self {
+            KernelArg::Packets => Kernel::Packets,
             KernelArg::Intervals => Kernel::Intervals,
             KernelArg::SingleHit => Kernel::SingleHit,
         }
@@ -71,6 +75,7 @@ impl KernelArg {
 
     fn name(self) -> &'static str {
         match self {
+            KernelArg::Packets => "packets",
             KernelArg::Intervals => "intervals",
             KernelArg::SingleHit => "single-hit",
         }

@@ -21,7 +21,10 @@
 //! [`Tracer::closest_hit`] on a difference or intersection of at most 16 leaves first
 //! sorts the leaves' crossings and classifies them by the tree's tabulated boolean function
 //! (`tree/crossings.rs`), which gives the walk's answer bit for bit wherever no two crossings tie
-//! within the merge tolerance, and leaves the ties to the walk. Otherwise it asks the root
+//! within the merge tolerance, and leaves the ties to the walk. [`Tracer::closest_hits`] does the same
+//! for four rays at once where every such leaf is a sphere, a box or a cylinder: the
+//! leaves are solved in SIMD lanes with the scalar arithmetic, so the hits are
+//! `closest_hit`'s bit for bit (`tree/packet.rs`). Otherwise it asks the root
 //! for its first crossing only, which lets it stop
 //! early (a node asked so is exact up to just past its first crossing after `t_min`):
 //!
@@ -71,9 +74,12 @@ use crate::csg::lowered::{LKind, LeafId, LoweredTree, Primitive};
 use crate::span::Span;
 
 mod crossings;
+mod lanes;
+mod packet;
 mod walk;
 
 use crossings::MembershipTable;
+use packet::PacketPlan;
 use walk::first_crossing;
 pub(crate) use walk::{Query, Scratch, with_scratch};
 
@@ -199,6 +205,8 @@ pub struct Tracer<'t> {
     warnings: Vec<TraceWarning>,
     /// For trees of a few leaves: the closest hit without the walk ([`crossings`]).
     table: Option<MembershipTable>,
+    /// For tables of spheres, boxes and cylinders: four rays at a time ([`packet`]).
+    packets: Option<PacketPlan>,
 }
 
 impl<'t> Tracer<'t> {
@@ -318,6 +326,9 @@ impl<'t> Tracer<'t> {
         }
         let root = tree.solid_root().map(|r| r.0).unwrap_or(NONE);
         let table = MembershipTable::build(&nodes, &kids, root);
+        let packets = table
+            .as_ref()
+            .and_then(|t| PacketPlan::build(t, &nodes, &leaves));
         Ok(Tracer {
             tree,
             nodes,
@@ -328,6 +339,7 @@ impl<'t> Tracer<'t> {
             scale,
             warnings,
             table,
+            packets,
         })
     }
 
@@ -521,14 +533,19 @@ impl<'t> Tracer<'t> {
 
     /// The hit at crossing `c` (leaf frame normal) of the query's ray.
     fn hit(&self, q: &Query, c: Crossing, entering: bool) -> Hit {
+        self.hit_on(&q.ray, c, entering)
+    }
+
+    /// The hit at crossing `c` (leaf frame normal) of `ray`.
+    fn hit_on(&self, ray: &Ray, c: Crossing, entering: bool) -> Hit {
         let mut normal = self.world(c).normal;
         if normal == DVec3::ZERO {
-            let d = q.ray.dir.normalize_or_zero();
+            let d = ray.dir.normalize_or_zero();
             normal = if entering { -d } else { d };
         }
         Hit {
             t: c.t,
-            point: q.ray.at(c.t),
+            point: ray.at(c.t),
             normal,
             leaf: c.leaf,
             entering,

@@ -29,7 +29,7 @@ pub(crate) const MAX_TABLE_LEAVES: usize = 16;
 pub(crate) struct MembershipTable {
     /// `(leaf, its node)` for every leaf under the root; leaf `k` of this list is bit `k`
     /// of a state.
-    leaves: Vec<(u32, u32)>,
+    pub(super) leaves: Vec<(u32, u32)>,
     /// Bit `s`: is a point inside exactly the leaves of state `s` inside the solid?
     bits: Vec<u64>,
     /// By bit: the leaf adds material (it is subtracted an even number of times).
@@ -37,13 +37,29 @@ pub(crate) struct MembershipTable {
 }
 
 /// One end of one leaf's interval, for the sort.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct LeafCrossing {
     t: f64,
     /// The leaf's bit in the state.
     bit: u32,
     /// Index of the crossing in the scratch buffer: `2·interval + (1 for its exit)`.
     at: u32,
+}
+
+impl LeafCrossing {
+    /// End of interval `at / 2` (its exit if `at` is odd) of the leaf with this bit, at `t`.
+    pub(super) fn new(t: f64, bit: u32, at: u32) -> LeafCrossing {
+        LeafCrossing { t, bit, at }
+    }
+    pub(super) fn t(&self) -> f64 {
+        self.t
+    }
+    pub(super) fn bit(&self) -> u32 {
+        self.bit
+    }
+    pub(super) fn is_exit(&self) -> bool {
+        self.at & 1 == 1
+    }
 }
 
 impl MembershipTable {
@@ -134,7 +150,7 @@ fn contains(nodes: &[FNode], kids: &[u32], bit_of_node: &[u32], id: u32, state: 
 }
 
 /// What the crossings seen so far say, where the unseen leaves are outside.
-enum Sweep {
+pub(super) enum Sweep {
     /// The first crossing after `t_min` that changes the solid's state: its index in the
     /// sorted list, and whether the solid is entered there.
     Change(usize, bool),
@@ -146,7 +162,7 @@ enum Sweep {
 
 impl MembershipTable {
     /// Sweeps the sorted crossings (module docs for the tie rule).
-    fn sweep(&self, crossings: &[LeafCrossing], t_min: f64, tol: f64) -> Sweep {
+    pub(super) fn sweep(&self, crossings: &[LeafCrossing], t_min: f64, tol: f64) -> Sweep {
         let near = |a: f64, b: f64| b - a <= tol;
         let (mut state, mut inside) = (0u32, false);
         let mut prev = f64::NEG_INFINITY;
@@ -289,7 +305,7 @@ fn sort_by_entry(o: &mut [(f64, u32)]) {
 
 /// Sorts by `t`, then bit, then enter before exit of the same interval (the order is
 /// only ever used where no two `t` are within the tolerance, so it is just deterministic).
-fn sort_crossings(c: &mut [LeafCrossing]) {
+pub(super) fn sort_crossings(c: &mut [LeafCrossing]) {
     let key = |x: &LeafCrossing| (x.t, x.bit, x.at);
     // Insertion sort: a few crossings per ray.
     for i in 1..c.len() {
