@@ -118,6 +118,33 @@ struct Packet {
     tol: F4,
 }
 
+impl Packet {
+    /// The packet of `rays`, each with its merge tolerance `tol(ray)`.
+    #[inline]
+    fn new(rays: [&Ray; LANES], tol: impl Fn(&Ray) -> f64, t_min: f64, t_max: f64) -> Packet {
+        let mut p = Packet {
+            o: [F4::default(); 3],
+            d: [F4::default(); 3],
+            inv: [F4::default(); 3],
+            lo: F4::default(),
+            hi: F4::default(),
+            tol: F4::default(),
+        };
+        for (k, r) in rays.into_iter().enumerate() {
+            let tol = tol(r);
+            for i in 0..3 {
+                p.o[i].0[k] = r.origin[i];
+                p.d[i].0[k] = r.dir[i];
+                p.inv[i].0[k] = 1.0 / r.dir[i];
+            }
+            p.tol.0[k] = tol;
+            p.lo.0[k] = t_min - tol;
+            p.hi.0[k] = t_max + tol;
+        }
+        p
+    }
+}
+
 /// One leaf's answer for the four lanes.
 #[derive(Clone, Copy, Default)]
 struct LeafLanes {
@@ -126,9 +153,9 @@ struct LeafLanes {
     /// The leaf-frame normals the scalar primitive gives its crossings.
     enter_normal: [F4; 3],
     exit_normal: [F4; 3],
-    /// The lane meets the leaf's box and has an interval.
+    /// The lane has an interval (and, once its box is tested, meets the leaf's box).
     found: M4,
-    /// The lane meets the leaf's box but the kernel cannot decide it (module docs).
+    /// The kernel cannot decide the lane (module docs).
     odd: M4,
 }
 
@@ -234,26 +261,8 @@ impl<'t> Tracer<'t> {
         let Some(first) = active.iter().position(|&a| a) else {
             return 0;
         };
-        let mut packet = Packet {
-            o: [F4::default(); 3],
-            d: [F4::default(); 3],
-            inv: [F4::default(); 3],
-            lo: F4::default(),
-            hi: F4::default(),
-            tol: F4::default(),
-        };
-        for k in 0..LANES {
-            let r = &rays[if active[k] { k } else { first }];
-            let tol = merge_tolerance(r, self.scale);
-            for i in 0..3 {
-                packet.o[i].0[k] = r.origin[i];
-                packet.d[i].0[k] = r.dir[i];
-                packet.inv[i].0[k] = 1.0 / r.dir[i];
-            }
-            packet.tol.0[k] = tol;
-            packet.lo.0[k] = t_min - tol;
-            packet.hi.0[k] = t_max + tol;
-        }
+        let lane_rays = std::array::from_fn(|k| &rays[if active[k] { k } else { first }]);
+        let packet = Packet::new(lane_rays, |r| merge_tolerance(r, self.scale), t_min, t_max);
         let root = &self.nodes[self.root as usize];
         let lanes = &mut scratch.leaves[..plan.leaves.len()];
         let root_met = eval_packet(
@@ -432,29 +441,16 @@ fn eval_leaves(plan: &PacketPlan, p: &Packet, out: &mut [LeafLanes]) {
             continue;
         }
         let (lo, ld) = to_local(&leaf.m, p);
-        let LaneIntervals {
-            enter,
-            exit,
-            enter_normal,
-            exit_normal,
-            valid,
-            odd,
-        } = match leaf.kernel {
+        let mut l = match leaf.kernel {
             Kernel::Sphere { r } => sphere_lanes(r, &lo, &ld),
             Kernel::Cuboid { half } => cuboid_lanes(half, &lo, &ld),
             Kernel::Cylinder { h, r } => cylinder_lanes(h, r, &lo, &ld),
         };
-        let found = met & valid;
+        l.found = met & l.found;
         // Regular as the scalar leaf checks it: longer than the tolerance.
-        let regular = (exit - enter).gt(p.tol);
-        *o = LeafLanes {
-            enter,
-            exit,
-            enter_normal,
-            exit_normal,
-            found,
-            odd: met & (odd | (found & !regular)),
-        };
+        let regular = (l.exit - l.enter).gt(p.tol);
+        l.odd = met & (l.odd | (l.found & !regular));
+        *o = l;
     }
 }
 
@@ -485,20 +481,9 @@ fn to_local(m: &[[f64; 3]; 4], p: &Packet) -> ([F4; 3], [F4; 3]) {
     (o, d)
 }
 
-/// A kernel's answer: enter and exit per lane with their normals, the lanes with an
-/// interval, and the odd lanes.
-struct LaneIntervals {
-    enter: F4,
-    exit: F4,
-    enter_normal: [F4; 3],
-    exit_normal: [F4; 3],
-    valid: M4,
-    odd: M4,
-}
-
 /// [`crate::trace::sphere::Sphere::ray_intervals_into`] in lanes.
 #[inline(always)]
-fn sphere_lanes(r: f64, o: &[F4; 3], d: &[F4; 3]) -> LaneIntervals {
+fn sphere_lanes(r: f64, o: &[F4; 3], d: &[F4; 3]) -> LeafLanes {
     let [ox, oy, oz] = *o;
     let [dx, dy, dz] = *d;
     let r = F4::splat(r);
@@ -516,12 +501,12 @@ fn sphere_lanes(r: f64, o: &[F4; 3], d: &[F4; 3]) -> LaneIntervals {
     let zero = F4::splat(0.0);
     let valid = a.gt(zero) & lf.lt(r) & !q.eq(zero) & lo.lt(hi);
     let (enter, exit) = (tc + lo, tc + hi);
-    LaneIntervals {
+    LeafLanes {
         enter,
         exit,
         enter_normal: [fx + dx * lo, fy + dy * lo, fz + dz * lo],
         exit_normal: [fx + dx * hi, fy + dy * hi, fz + dz * hi],
-        valid,
+        found: valid,
         odd: valid & (enter.is_nan() | exit.is_nan()),
     }
 }
@@ -529,7 +514,7 @@ fn sphere_lanes(r: f64, o: &[F4; 3], d: &[F4; 3]) -> LaneIntervals {
 /// [`Cuboid::ray_intervals_into`](crate::trace::cuboid::Cuboid::ray_intervals_into) in
 /// lanes; a zero direction component is odd (the half-open rule).
 #[inline(always)]
-fn cuboid_lanes(half: [f64; 3], o: &[F4; 3], d: &[F4; 3]) -> LaneIntervals {
+fn cuboid_lanes(half: [f64; 3], o: &[F4; 3], d: &[F4; 3]) -> LeafLanes {
     let (mut t0, mut t1) = (F4::splat(f64::NEG_INFINITY), F4::splat(f64::INFINITY));
     let zero = F4::splat(0.0);
     let mut parallel = M4::default();
@@ -555,12 +540,12 @@ fn cuboid_lanes(half: [f64; 3], o: &[F4; 3], d: &[F4; 3]) -> LaneIntervals {
         }
     }
     let valid = !parallel & t0.lt(t1);
-    LaneIntervals {
+    LeafLanes {
         enter: t0,
         exit: t1,
         enter_normal: n0,
         exit_normal: n1,
-        valid,
+        found: valid,
         odd: parallel | t0.is_nan() | t1.is_nan(),
     }
 }
@@ -569,7 +554,7 @@ fn cuboid_lanes(half: [f64; 3], o: &[F4; 3], d: &[F4; 3]) -> LaneIntervals {
 /// in lanes for `r1 == r2` (its `k == 0` path); a ray parallel to the caps or to the axis
 /// is odd.
 #[inline(always)]
-fn cylinder_lanes(h: f64, r: f64, o: &[F4; 3], d: &[F4; 3]) -> LaneIntervals {
+fn cylinder_lanes(h: f64, r: f64, o: &[F4; 3], d: &[F4; 3]) -> LeafLanes {
     let [dx, dy, dz] = *d;
     let zero = F4::splat(0.0);
     // The scalar code's shift along the ray is 0 for a cylinder, and it adds it anyway.
@@ -620,12 +605,12 @@ fn cylinder_lanes(h: f64, r: f64, o: &[F4; 3], d: &[F4; 3]) -> LaneIntervals {
     let parallel = dz.eq(zero) | !dxy.gt(zero);
     let valid = solvable & !parallel & lf.lt(r) & !q.eq(zero) & t_in.lt(t_out);
     let (enter, exit) = (s + t_in, s + t_out);
-    LaneIntervals {
+    LeafLanes {
         enter,
         exit,
         enter_normal,
         exit_normal,
-        valid,
+        found: valid,
         odd: solvable & (parallel | (valid & (enter.is_nan() | exit.is_nan() | apex))),
     }
 }
@@ -775,21 +760,8 @@ mod tests {
             let root = &tracer.nodes[tracer.root as usize];
             let root = [root.min.to_array(), root.max.to_array()];
             for chunk in rays_of(&tracer, 3).chunks_exact(LANES) {
-                let mut p = Packet {
-                    o: [F4::default(); 3],
-                    d: [F4::default(); 3],
-                    inv: [F4::default(); 3],
-                    lo: F4::splat(-1e-9),
-                    hi: F4::splat(f64::INFINITY),
-                    tol: F4::splat(1e-9),
-                };
-                for (k, r) in chunk.iter().enumerate() {
-                    for i in 0..3 {
-                        p.o[i].0[k] = r.origin[i];
-                        p.d[i].0[k] = r.dir[i];
-                        p.inv[i].0[k] = 1.0 / r.dir[i];
-                    }
-                }
+                let chunk = std::array::from_fn(|k| &chunk[k]);
+                let p = Packet::new(chunk, |_| 1e-9, 0.0, f64::INFINITY);
                 let n = plan.leaves.len();
                 let mut a = [LeafLanes::default(); MAX_TABLE_LEAVES];
                 let mut b = [LeafLanes::default(); MAX_TABLE_LEAVES];
