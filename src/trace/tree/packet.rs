@@ -7,9 +7,10 @@
 //! has it: a packet in the sense of Wald, Slusallek, Benthin & Wagner, "Interactive
 //! rendering with coherent ray tracing", 2001), with exactly the arithmetic of the scalar
 //! primitives ([`Sphere`](crate::trace::sphere::Sphere), [`Cuboid`], [`Cylinder`]) and no
-//! fused multiply-adds, so every lane's crossings are the scalar ones bit for bit. Each
-//! ray's crossings are then swept through the table as `closest_by_table` sweeps them, and
-//! the normal of the hit comes from the scalar primitive of its leaf.
+//! fused multiply-adds, so every lane's crossings and their normals are the scalar ones bit
+//! for bit. Each ray's crossings are then sorted (trying the previous lane's order first)
+//! and swept through the table as `closest_by_table` sweeps them, and the hits' normals are
+//! mapped to the world and normalized in lanes, as [`Tracer::closest_hit`] maps them.
 //!
 //! A lane the kernels cannot decide alone goes to [`Tracer::closest_hit`]: a direction
 //! component that is zero in a leaf's frame (where the half-open face rule applies), an
