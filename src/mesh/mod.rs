@@ -283,6 +283,37 @@ pub fn mesh_solid_with_progress(
     assemble(&context, options, tolerance, chunks.len(), per_chunk, clock)
 }
 
+/// The parts' lists, one after the other, copied part by part in parallel. On a large
+/// model these are hundreds of MB of fresh memory, and on a VM a fresh page can cost more
+/// to fault in than to fill: one thread copying them was a second and a half with the
+/// other core idle (sphere grid, first run after a pause).
+fn concat_parallel<P: Sync, T: Copy + Send + Sync>(
+    parts: &[P],
+    list: impl Fn(&P) -> &Vec<T> + Sync,
+) -> Vec<T> {
+    let total = parts.iter().map(|p| list(p).len()).sum();
+    let mut out: Vec<T> = Vec::with_capacity(total);
+    let mut rest = &mut out.spare_capacity_mut()[..total];
+    let mut slots = Vec::with_capacity(parts.len());
+    for p in parts {
+        let (slot, tail) = rest.split_at_mut(list(p).len());
+        slots.push(slot);
+        rest = tail;
+    }
+    slots
+        .into_par_iter()
+        .zip(parts.par_iter())
+        .for_each(|(slot, p)| {
+            for (d, &x) in slot.iter_mut().zip(list(p)) {
+                d.write(x);
+            }
+        });
+    // SAFETY: the slots tile the first `total` elements of the spare capacity, and each was
+    // written from its part.
+    unsafe { out.set_len(total) };
+    out
+}
+
 /// Wall-clock time per stage.
 struct Stages {
     last: std::time::Instant,
@@ -322,17 +353,12 @@ fn assemble(
     mut clock: Stages,
 ) -> Result<MeshOutput, MeshError> {
     let (grid, table, tracer, field, tree) = (cx.grid, cx.table, cx.tracer, cx.field, cx.tree);
-    // Sized up front: growing these (hundreds of MB on a large model) copied them again
-    // and again.
-    let mut quads = Vec::with_capacity(per_chunk.iter().map(|r| r.quads.len()).sum());
-    let mut crossings = Vec::with_capacity(per_chunk.iter().map(|r| r.crossings.len()).sum());
-    let mut seeds = Vec::with_capacity(per_chunk.iter().map(|r| r.seeds.len()).sum());
+    let quads = concat_parallel(&per_chunk, |r| &r.quads);
+    let crossings = concat_parallel(&per_chunk, |r| &r.crossings);
+    let mut seeds = concat_parallel(&per_chunk, |r| &r.seeds);
     let (mut evaluated, mut traced, mut bisected) = (0, 0, 0);
     let mut thin = ThinFeatures::default();
     for r in per_chunk {
-        quads.extend(r.quads);
-        crossings.extend(r.crossings);
-        seeds.extend(r.seeds);
         evaluated += r.evaluated;
         traced += r.traced;
         bisected += r.bisected;
