@@ -388,12 +388,9 @@ fn assemble(
     edges.par_sort_unstable();
     seeds.par_sort_unstable();
     seeds.dedup_by_key(|s| s.0);
-    let split_cells = {
-        let mut cells: Vec<u64> = seeds.iter().map(|s| s.0 >> 2).collect();
-        let all = cells.len();
-        cells.dedup();
-        (all - cells.len()) as u64
-    };
+    // Each vertex's cell (sorted, as the seeds are); a cell holding k sheets appears k times.
+    let cells: Vec<u64> = seeds.par_iter().map(|s| s.0 >> 2).collect();
+    let split_cells = cells.windows(2).filter(|w| w[0] == w[1]).count() as u64;
     let mut placed: Vec<(DVec3, DVec3)> = seeds
         .par_iter()
         .map(|&(key, config)| {
@@ -414,8 +411,11 @@ fn assemble(
         }
         start = end;
     }
-    let (mut positions, masses): (Vec<DVec3>, Vec<DVec3>) =
-        placed.into_iter().map(|(p, m)| (storable(p), m)).unzip();
+    // In parallel: on one thread, faulting in these fresh arrays left the other core idle.
+    let (mut positions, masses): (Vec<DVec3>, Vec<DVec3>) = placed
+        .into_par_iter()
+        .map(|(p, m)| (storable(p), m))
+        .unzip();
     clock.lap("vertices");
     // The field pruned to boxes around the vertices: the same values as the whole field
     // there, at the cost of the few leaves that matter (local_field's docs).
@@ -434,7 +434,6 @@ fn assemble(
         .zip(crossings.par_iter())
         .map(|(&ring, c)| (split(ring, &positions), c.leaf.map_or(u32::MAX, |l| l.0)))
         .collect();
-    let cells: Vec<u64> = seeds.iter().map(|s| s.0 >> 2).collect();
     let centre = |cell: u64| grid.point(key_point(cell)) + DVec3::splat(0.5 * grid.h);
     let anchors = untangle::anchors(&cells, &masses, &centre);
     // Freed before validation allocates (hundreds of MB on a large model): the allocator

@@ -17,6 +17,7 @@
 //! Knows the grid mesh's vertices and quads and the validator; nothing of the tree.
 
 use glam::DVec3;
+use rayon::prelude::*;
 
 use super::validate::{MeshReport, validate, weld_key};
 use super::{IndexedMesh, storable};
@@ -128,20 +129,22 @@ pub fn untangle(
 /// Each vertex's anchor: its cell's centre, or for a cell with several sheets the point
 /// halfway from the centre to the sheet's mass point. `cells[v]` is the cell of vertex `v`
 /// (vertices of one cell adjacent), `centre` gives a cell's centre.
-pub fn anchors(cells: &[u64], masses: &[DVec3], centre: &dyn Fn(u64) -> DVec3) -> Vec<DVec3> {
-    let mut out = Vec::with_capacity(cells.len());
-    for run in cells.chunk_by(|a, b| a == b) {
-        let c = centre(run[0]);
-        let first = out.len();
-        for k in 0..run.len() {
-            out.push(if run.len() == 1 {
-                c
-            } else {
-                c.lerp(masses[first + k], 0.5)
-            });
-        }
-    }
-    out
+pub fn anchors(
+    cells: &[u64],
+    masses: &[DVec3],
+    centre: &(dyn Fn(u64) -> DVec3 + Sync),
+) -> Vec<DVec3> {
+    // A vertex shares its cell with another sheet's vertex exactly when a neighbour in the
+    // sorted list has the same cell.
+    (0..cells.len())
+        .into_par_iter()
+        .map(|i| {
+            let c = centre(cells[i]);
+            let shared = (i > 0 && cells[i - 1] == cells[i])
+                || cells.get(i + 1).is_some_and(|&n| n == cells[i]);
+            if shared { c.lerp(masses[i], 0.5) } else { c }
+        })
+        .collect()
 }
 
 #[cfg(test)]
