@@ -29,7 +29,8 @@ mod radix;
 pub mod triangles;
 
 /// `1 + 2γ₃` (pbrt's `gamma(3)` with ε = 2⁻⁵³): enlarges the far end of a slab.
-const FAR_GROWTH: f64 = 1.0 + 2.0 * (3.0 * f64::EPSILON * 0.5) / (1.0 - 3.0 * f64::EPSILON * 0.5);
+pub(crate) const FAR_GROWTH: f64 =
+    1.0 + 2.0 * (3.0 * f64::EPSILON * 0.5) / (1.0 - 3.0 * f64::EPSILON * 0.5);
 
 /// A ray prepared for box tests: origin and reciprocal direction (∞ for a zero component).
 #[derive(Debug, Clone, Copy)]

@@ -305,7 +305,7 @@ fn sort_by_entry(o: &mut [(f64, u32)]) {
 
 /// Sorts by `t`, then bit, then enter before exit of the same interval (the order is
 /// only ever used where no two `t` are within the tolerance, so it is just deterministic).
-pub(super) fn sort_crossings(c: &mut [LeafCrossing]) {
+fn sort_crossings(c: &mut [LeafCrossing]) {
     let key = |x: &LeafCrossing| (x.t, x.bit, x.at);
     // Insertion sort: a few crossings per ray.
     for i in 1..c.len() {

@@ -26,12 +26,10 @@ use glam::DVec3;
 use super::crossings::{LeafCrossing, MAX_TABLE_LEAVES, MembershipTable, Sweep};
 use super::lanes::{F4, LANES, M4};
 use super::{FNode, Hit, LeafData, NONE, Shape, Tracer, usable};
+use crate::accel::FAR_GROWTH;
 use crate::csg::lowered::LeafId;
 use crate::trace::boolean::merge_tolerance;
 use crate::trace::interval::{Crossing, Ray};
-
-/// `1 + 2γ₃`, as [`crate::accel::SlabRay::clip`] grows a slab's far end.
-const FAR_GROWTH: f64 = 1.0 + 2.0 * (3.0 * f64::EPSILON * 0.5) / (1.0 - 3.0 * f64::EPSILON * 0.5);
 
 #[derive(Debug, Clone, Copy)]
 enum Kernel {
