@@ -266,3 +266,34 @@ fn the_cli_flag_keeps_the_grid_mesh() {
     assert!(on["triangles"].as_u64().unwrap() <= 48);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_mesh_simplified_in_slabs_keeps_the_minimum_and_the_bytes() {
+    // A 4 × 1 × 1 box at h = 0.015: 78,938 grid vertices (a closed genus-0 mesh has
+    // triangles/2 + 2), 267 cells long, so three slabs simplify apart and then their seams.
+    let h = 0.015;
+    let out = mesh_with("cube([4, 1, 1]);", h, true);
+    let before = out.simplified.as_ref().unwrap().triangles_before;
+    assert!(csgkit::mesh::simplify::slab_count(before / 2 + 2, 4.0, h) >= 3);
+    check_valid_within_budget(&out, "long box");
+    // Flat faces across the seams still come down to the minimum for 8 corners: the flat
+    // vertices of the seams go in pass 2 as those inside the slabs went in pass 1.
+    assert_eq!(out.mesh.triangle_count(), 12);
+    assert!((out.mesh.signed_volume() - 4.0).abs() <= 1e-9 * 4.0);
+    // Curved and flat parts and a colour boundary across the seams, on 1 and 2 threads.
+    let text = "difference() { cube([4, 1, 1]); color(\"red\") translate([2, 0.5, -1]) \
+                cylinder(r = 0.3, h = 3, $fn = 64); }";
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| mesh_with(text, h, true))
+    };
+    let (one, two) = (run(1), run(2));
+    check_valid_within_budget(&two, "long box with a hole");
+    assert_eq!(one.mesh.positions, two.mesh.positions);
+    assert_eq!(one.mesh.triangles, two.mesh.triangles);
+    assert_eq!(one.mesh.parts, two.mesh.parts);
+    assert_eq!(two.mesh.parts.len(), 2);
+}

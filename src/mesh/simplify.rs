@@ -56,18 +56,21 @@
 //! (a ray through a revolved profile solves a quartic per profile piece). The deviation
 //! reported is then the exact distance at those points (never more than the rays' bound).
 //!
-//! Sequential and in a fixed order, so the bytes do not depend on the thread count (the
-//! seeding, the measurements and the validation are parallel but reduce in a fixed
-//! order). Hand-written rather than taken from a crate, for control of the exact-surface
+//! Each collapse loop is sequential and in a fixed order; a large mesh is cut into slabs
+//! of fixed position that run the loop in parallel, then their seams ([`blocks`]). So the
+//! bytes do not depend on the thread count (the seeding, the measurements and the
+//! validation are parallel too but reduce in a fixed order). Hand-written rather than taken from a crate, for control of the exact-surface
 //! acceptance test, the feature rules and the manifold guarantees. Knows the mesh, the
 //! quadrics, the tracer and the field; nothing of files.
 
+mod blocks;
 mod collapse;
 mod exact;
 
 mod quadric;
 mod queue;
 
+pub use blocks::slab_count;
 pub use collapse::{FEATURE_ANGLE_DEG, MAX_TURN_DEG, MIN_QUALITY};
 pub use exact::Surface;
 
@@ -196,7 +199,7 @@ pub fn simplify(mesh: &IndexedMesh, surface: &Surface<'_, '_>) -> Simplified {
     };
     while stats.rounds < MAX_ROUNDS {
         stats.rounds += 1;
-        let out = collapse::decimate(
+        let out = blocks::decimate_in_blocks(
             &positions,
             &mesh.triangles,
             &keys,

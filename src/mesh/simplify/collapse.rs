@@ -380,9 +380,11 @@ impl Decimator<'_, '_, '_> {
             let mut removed = 0usize;
             let mut remaining = 0usize;
             for u in 0..n as u32 {
-                if !self.alive[u as usize] {
+                if !self.alive[u as usize] || self.class[u as usize] == Class::Frozen {
                     continue;
                 }
+                // Frozen vertices do not count: among many (pass 2 of `blocks`), they
+                // would end the passes while the few others still had flat work.
                 remaining += 1;
                 if touched[u as usize]
                     || curved[u as usize]
