@@ -5,6 +5,7 @@ and the machine it ran on.
 
   .venv/bin/python bench/mesh_peers.py [--csgkit target/release/csgkit] [--models a,b]
                                        [--error 1e-3] [--openscad-timeout 300] [--quick]
+                                       [--repeat 5]
 
 For each model:
 * the exact volume: a closed form where there is one, otherwise manifold3d's rebuild at a 1e-5
@@ -19,7 +20,10 @@ For each model:
 * OpenSCAD 2021.01: `openscad -o x.stl MODEL` as the model is written (its own $fn), wall
   seconds, with the STL's volume read by manifold3d.
 
-Run it on a quiet machine: every figure is one run, wall time.
+Run it on a quiet machine. The seconds are wall time, the median of --repeat runs (default 5)
+of the configuration found (csgkit's tolerance, manifold3d's segment count); OpenSCAD runs once.
+Small models take hundredths of a second, where one run's noise on a shared VM is as large as
+the figure, so the table also gives the ratio of the medians.
 """
 
 import argparse
@@ -86,8 +90,14 @@ def exact_volume(tree, closed_form):
     return v, f"manifold3d ± {bound / v:.1e}"
 
 
-def manifold_run(tree, exact, error):
-    """Seconds, triangles, relative error at the segment count that gives about `error`."""
+def median(xs):
+    xs = sorted(xs)
+    return 0.5 * (xs[(len(xs) - 1) // 2] + xs[len(xs) // 2])
+
+
+def manifold_run(tree, exact, error, repeat=1):
+    """Seconds (median of `repeat` runs), triangles, relative error at the segment count that
+    gives about `error`, and that count."""
 
     def timed(n):
         start = time.perf_counter()
@@ -95,11 +105,15 @@ def manifold_run(tree, exact, error):
         triangles = solid.num_tri()  # forces manifold3d's lazy booleans
         return time.perf_counter() - start, triangles, solid.volume() / exact - 1.0
 
+    def repeated(n):
+        runs = [timed(n) for _ in range(repeat)]
+        return (median([r[0] for r in runs]),) + runs[0][1:]
+
     if not manifold_ref.has_curves(tree["root"]):
-        return timed(3) + (0,)
+        return repeated(3) + (0,)
     _, _, e32 = timed(32)
     n = 32 if abs(e32) <= error else 4 * math.ceil(32 * math.sqrt(abs(e32) / error) / 4)
-    return timed(n) + (n,)
+    return repeated(n) + (n,)
 
 
 def csgkit_once(csgkit, model, tolerance, simplify, exact, tmp):
@@ -165,18 +179,34 @@ def csgkit_search(csgkit, model, diagonal, simplify, exact, error, tmp, runs=6):
     return best or last
 
 
-def csgkit_run(csgkit, model, exact, error, tmp, modes=("simplified", "grid")):
-    """{"simplified": run, "grid": run}: each mode's coarsest run within `error`."""
+def csgkit_repeat(csgkit, model, run, simplify, exact, tmp, repeat):
+    """`run` (a search result) with its seconds replaced by the median of `repeat` runs at its
+    tolerance (the search's own run among them)."""
+    if not isinstance(run, tuple) or repeat <= 1:
+        return run
+    seconds = [run[0]]
+    for _ in range(repeat - 1):
+        r = csgkit_once(csgkit, model, run[3], simplify, exact, tmp)
+        if isinstance(r, tuple):
+            seconds.append(r[0])
+    return (median(seconds),) + run[1:]
+
+
+def csgkit_run(csgkit, model, exact, error, tmp, modes=("simplified", "grid"), repeat=1):
+    """{"simplified": run, "grid": run}: each mode's coarsest run within `error`, its seconds
+    the median of `repeat` runs."""
     help_text = subprocess.run([csgkit, "--help"], capture_output=True, text=True).stdout
     if " mesh " not in help_text:
         return None
     tree = tree_of(csgkit, model, tmp)
     lo, hi = (tree["root"]["bbox"][0], tree["root"]["bbox"][1])
     diagonal = math.dist(lo, hi)
-    return {
-        mode: csgkit_search(csgkit, model, diagonal, mode == "simplified", exact, error, tmp)
-        for mode in modes
-    }
+    runs = {}
+    for mode in modes:
+        simplify = mode == "simplified"
+        found = csgkit_search(csgkit, model, diagonal, simplify, exact, error, tmp)
+        runs[mode] = csgkit_repeat(csgkit, model, found, simplify, exact, tmp, repeat)
+    return runs
 
 
 def fastest(runs, error):
@@ -221,7 +251,7 @@ def cell(result, extra=""):
     if isinstance(result, str):
         return result, "", ""
     seconds, triangles, err = result[:3]
-    return f"{seconds:.2f}{extra}", f"{triangles:,}", f"{err:+.2e}"
+    return f"{seconds:.3g}{extra}", f"{triangles:,}", f"{err:+.2e}"
 
 
 def main():
@@ -232,6 +262,8 @@ def main():
     ap.add_argument("--openscad-timeout", type=float, default=300)
     ap.add_argument("--quick", action="store_true", help="only " + ", ".join(QUICK))
     ap.add_argument("--no-openscad", action="store_true")
+    ap.add_argument("--repeat", type=int, default=5,
+                    help="runs of the configuration found whose median seconds are shown")
     ap.add_argument("--modes", default="simplified,grid",
                     help="csgkit modes to search: simplified (edge collapse) and/or grid "
                          "(--no-simplify)")
@@ -248,26 +280,30 @@ def main():
         with tempfile.TemporaryDirectory() as tmp:
             tree = tree_of(args.csgkit, model, tmp)
             exact, source = exact_volume(tree, closed)
-            c = csgkit_run(args.csgkit, model, exact, args.error, tmp, args.modes.split(","))
-            m = manifold_run(tree, exact, args.error)
+            c = csgkit_run(args.csgkit, model, exact, args.error, tmp, args.modes.split(","),
+                           args.repeat)
+            m = manifold_run(tree, exact, args.error, args.repeat)
             o = "skipped" if args.no_openscad else openscad_run(model, exact, args.openscad_timeout, tmp)
             if isinstance(o, tuple):
                 openscad_version = o[3]
         rows.append((name, exact, source, c, m, o))
         print(f"done: {name}", file=sys.stderr)
     print(f"Aim: volume error {args.error:.0e}. OpenSCAD: {openscad_version or 'n/a'}.\n")
+    print(f"Seconds: median of {args.repeat} runs (OpenSCAD: one).\n")
     print("| model | exact volume | csgkit s | csgkit triangles | csgkit error | manifold3d s "
-          "| manifold3d triangles | manifold3d error | manifold3d n | OpenSCAD s "
-          "| OpenSCAD triangles | OpenSCAD error |")
-    print("|---" * 12 + "|")
+          "| manifold3d triangles | manifold3d error | manifold3d n | csgkit / manifold3d "
+          "| OpenSCAD s | OpenSCAD triangles | OpenSCAD error |")
+    print("|---" * 13 + "|")
     for name, exact, source, c, m, o in rows:
         mode, best = fastest(c, args.error) if isinstance(c, dict) else ("", c)
         label = "" if not isinstance(best, tuple) else f" ({mode}, T={best[3]:.3g})"
         cs = cell(best, label)
         ms = cell(m)
         os_ = cell(o)
+        ratio = (f"{best[0] / m[0]:.2f}×" if isinstance(best, tuple) and isinstance(m, tuple)
+                 and m[0] > 0 else "")
         print(f"| {name} | {exact:.8g} ({source}) | {' | '.join(cs)} | {' | '.join(ms)} | {m[3]} "
-              f"| {' | '.join(os_)} |")
+              f"| {ratio} | {' | '.join(os_)} |")
     print("\ncsgkit in both modes (simplified: edge collapse on; grid: --no-simplify), coarsest "
           "tolerance found within the aim:\n")
     print("| model | simplified s | triangles | error | T | grid s | triangles | error | T |")
@@ -279,7 +315,7 @@ def main():
         for mode in ("simplified", "grid"):
             r = c.get(mode, "not run")
             if isinstance(r, tuple):
-                cols += [f"{r[0]:.2f}", f"{r[1]:,}", f"{r[2]:+.2e}", f"{r[3]:.3g}"]
+                cols += [f"{r[0]:.3g}", f"{r[1]:,}", f"{r[2]:+.2e}", f"{r[3]:.3g}"]
             else:
                 cols += [str(r), "", "", ""]
         print(f"| {name} | {' | '.join(cols)} |")
