@@ -71,6 +71,9 @@ pub fn decimate_in_blocks(
     let first = pass_in_groups(
         positions, triangles, keys, frozen, surface, budget, &in_slab, k,
     );
+    if !whole(&first) {
+        return decimate(positions, triangles, keys, frozen, surface, budget);
+    }
     let keys1: Vec<u32> = first.source.iter().map(|&t| keys[t as usize]).collect();
     let frozen1 = away_from_seams(&first, triangles, &in_slab, frozen);
     let (in_region, regions) = regions(&first.triangles, &frozen1);
@@ -84,6 +87,9 @@ pub fn decimate_in_blocks(
         &in_region,
         regions,
     );
+    if !whole(&second) {
+        return decimate(positions, triangles, keys, frozen, surface, budget);
+    }
     Outcome {
         source: second
             .source
@@ -106,6 +112,16 @@ pub fn decimate_in_blocks(
         refused_exact: first.refused_exact + second.refused_exact,
         ..second
     }
+}
+
+/// True if every corner of every triangle has an output vertex. Frozen vertices keep a
+/// triangle in every group that holds them (a collapse only removes the two triangles of
+/// its edge, whose other corners keep the rest of their stars), so this holds; were it
+/// ever not to, the plain loop's result stands instead of a broken mesh.
+fn whole(o: &Outcome) -> bool {
+    o.triangles
+        .iter()
+        .all(|t| t.iter().all(|&v| (v as usize) < o.positions.len()))
 }
 
 /// The points' box.
