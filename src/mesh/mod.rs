@@ -391,12 +391,14 @@ fn assemble(
     // Each vertex's cell (sorted, as the seeds are); a cell holding k sheets appears k times.
     let cells: Vec<u64> = seeds.par_iter().map(|s| s.0 >> 2).collect();
     let split_cells = cells.windows(2).filter(|w| w[0] == w[1]).count() as u64;
-    let mut placed: Vec<(DVec3, DVec3)> = seeds
+    let (mut placed, smooth): (Vec<(DVec3, DVec3)>, Vec<Option<DVec3>>) = seeds
         .par_iter()
         .map(|&(key, config)| {
-            refine::place_vertex(grid, table, key, config, &edges, &crossings, tracer, field)
+            let (p, mass, smooth) =
+                refine::place_vertex(grid, table, key, config, &edges, &crossings, tracer, field);
+            ((p, mass), smooth)
         })
-        .collect();
+        .unzip();
     // Sheets of one cell are adjacent in key order.
     let mut start = 0;
     while start < seeds.len() {
@@ -420,6 +422,21 @@ fn assemble(
     // The field pruned to boxes around the vertices: the same values as the whole field
     // there, at the cost of the few leaves that matter (local_field's docs).
     let local = LocalField::new(field, &positions, grid.h);
+    // Smooth vertices halfway to the surface (refine::straddle), read through the pruned
+    // field (the whole tree's field per vertex was a thousand spheres on the sphere grid).
+    // Cells of several sheets keep their separated vertices.
+    let shared =
+        |i: usize| (i > 0 && cells[i - 1] == cells[i]) || cells.get(i + 1) == Some(&cells[i]);
+    positions.par_iter_mut().enumerate().for_each(|(i, p)| {
+        if let Some(normal) = smooth[i]
+            && !shared(i)
+        {
+            let lo = grid.point(key_point(cells[i]));
+            let hi = lo + DVec3::splat(grid.h);
+            *p = storable(refine::straddle(*p, normal, lo, hi, &local));
+        }
+    });
+    drop(smooth);
     clock.lap("local field");
     let index = |key: u64| -> u32 {
         seeds
