@@ -117,7 +117,8 @@ def manifold_run(tree, exact, error, repeat=1):
 
 
 def csgkit_once(csgkit, model, tolerance, simplify, exact, tmp):
-    """(seconds, triangles, relative volume error, tolerance) of one `csgkit mesh` run, or an error.
+    """(seconds, triangles, relative volume error, tolerance, refined, maximal deviation) of one
+    `csgkit mesh` run, or an error.
 
     The seconds are csgkit's own report: meshing and validating (wall time). They leave out
     reading the model (milliseconds), writing the STL, and the exact volume the command
@@ -137,7 +138,8 @@ def csgkit_once(csgkit, model, tolerance, simplify, exact, tmp):
     # A grid too coarse for the model is refined (csgkit mesh says so): that run is not
     # at this tolerance, and the search must not go coarser through it.
     refined = r["tolerance"] != r.get("tolerance_requested", r["tolerance"])
-    return r["seconds"], r["triangles"], r["mesh_volume"] / exact - 1.0, tolerance, refined
+    return (r["seconds"], r["triangles"], r["mesh_volume"] / exact - 1.0, tolerance, refined,
+            r.get("max_deviation") or 0.0)
 
 
 def csgkit_search(csgkit, model, diagonal, simplify, exact, error, tmp, runs=6):
@@ -156,7 +158,8 @@ def csgkit_search(csgkit, model, diagonal, simplify, exact, error, tmp, runs=6):
         if isinstance(r, str):
             return best or r
         refined = r[4]
-        r = r[:4]
+        # (seconds, triangles, error, tolerance, max deviation)
+        r = r[:4] + (r[5],)
         last = r
         rel = max(abs(r[2]), 1e-12)
         if refined:
@@ -296,7 +299,8 @@ def main():
     print("|---" * 13 + "|")
     for name, exact, source, c, m, o in rows:
         mode, best = fastest(c, args.error) if isinstance(c, dict) else ("", c)
-        label = "" if not isinstance(best, tuple) else f" ({mode}, T={best[3]:.3g})"
+        label = ("" if not isinstance(best, tuple)
+                 else f" ({mode}, T={best[3]:.3g}, max deviation {best[4]:.2g})")
         cs = cell(best, label)
         ms = cell(m)
         os_ = cell(o)
@@ -306,8 +310,9 @@ def main():
               f"| {ratio} | {' | '.join(os_)} |")
     print("\ncsgkit in both modes (simplified: edge collapse on; grid: --no-simplify), coarsest "
           "tolerance found within the aim:\n")
-    print("| model | simplified s | triangles | error | T | grid s | triangles | error | T |")
-    print("|---" * 9 + "|")
+    print("| model | simplified s | triangles | error | T | max deviation | grid s | triangles "
+          "| error | T | max deviation |")
+    print("|---" * 11 + "|")
     for name, _, _, c, _, _ in rows:
         if not isinstance(c, dict):
             continue
@@ -315,9 +320,9 @@ def main():
         for mode in ("simplified", "grid"):
             r = c.get(mode, "not run")
             if isinstance(r, tuple):
-                cols += [f"{r[0]:.3g}", f"{r[1]:,}", f"{r[2]:+.2e}", f"{r[3]:.3g}"]
+                cols += [f"{r[0]:.3g}", f"{r[1]:,}", f"{r[2]:+.2e}", f"{r[3]:.3g}", f"{r[4]:.2g}"]
             else:
-                cols += [str(r), "", "", ""]
+                cols += [str(r), "", "", "", ""]
         print(f"| {name} | {' | '.join(cols)} |")
 
 
