@@ -19,7 +19,9 @@
 //! 5. **Exact refinement** ([`refine`], [`qef`]): each quad's edge crossing and normal come
 //!    from the tracer's intervals along the edge; each sheet vertex is the QEF minimiser of
 //!    its crossings (Schaefer–Warren truncated pseudo-inverse) clamped to its cell, so
-//!    corners, rims and boolean edges stay sharp; quads split along the diagonal nearer the
+//!    corners, rims and boolean edges stay sharp; a smooth cell's vertex (crossing normals
+//!    within 20° of their mean) then goes halfway to the surface ([`refine::straddle`]), so
+//!    the mesh straddles curved surfaces; quads split along the diagonal nearer the
 //!    surface. Every vertex is rounded to `f32` ([`storable`]), so the mesh validated is the
 //!    mesh STL and glTF store.
 //! 6. **Thin features**: a same-sign grid edge whose samples' Lipschitz bound allows a zero
