@@ -37,6 +37,15 @@ fn model(path: &str) -> LoweredTree {
     lower(&model.tree).expect("lowers")
 }
 
+/// The grid mesh (no simplification) at `tolerance`.
+fn grid_mesh(tolerance: f64) -> MeshOptions {
+    MeshOptions {
+        tolerance: Some(tolerance),
+        simplify: false,
+        ..MeshOptions::default()
+    }
+}
+
 fn bench_mesh(c: &mut Criterion) {
     let mut group = c.benchmark_group("grid mesh");
     group
@@ -44,11 +53,7 @@ fn bench_mesh(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(5));
     for (name, path, tolerance) in MODELS {
         let tree = model(path);
-        let options = MeshOptions {
-            tolerance: Some(tolerance),
-            simplify: false,
-            ..MeshOptions::default()
-        };
+        let options = grid_mesh(tolerance);
         group.bench_function(name, |b| {
             b.iter(|| mesh_solid(black_box(&tree), &options).expect("meshes"))
         });
@@ -58,12 +63,9 @@ fn bench_mesh(c: &mut Criterion) {
     group.sample_size(20);
     for (name, path, tolerance) in MODELS {
         let tree = model(path);
-        let options = MeshOptions {
-            tolerance: Some(tolerance),
-            simplify: false,
-            ..MeshOptions::default()
-        };
-        let mesh = mesh_solid(&tree, &options).expect("meshes").mesh;
+        let mesh = mesh_solid(&tree, &grid_mesh(tolerance))
+            .expect("meshes")
+            .mesh;
         group.bench_function(name, |b| b.iter(|| validate(black_box(&mesh))));
     }
     group.finish();

@@ -27,6 +27,7 @@ use rayon::prelude::*;
 
 use super::collapse::{Outcome, decimate};
 use super::exact::Exact;
+use crate::csg::bounds::Aabb3;
 
 /// Fewest vertices per slab: below this the seams' share of the work grows.
 pub const MIN_BLOCK_VERTICES: usize = 20_000;
@@ -57,7 +58,7 @@ pub fn decimate_in_blocks(
     surface: &Exact<'_, '_>,
     budget: &[f64],
 ) -> Outcome {
-    let (lo, hi) = bounds(positions);
+    let Aabb3 { min: lo, max: hi } = Aabb3::from_points(positions.iter().copied());
     let axis = longest_axis(lo, hi);
     let k = slab_count(positions.len(), hi[axis] - lo[axis], surface.h);
     if k <= 2 {
@@ -122,15 +123,6 @@ fn whole(o: &Outcome) -> bool {
     o.triangles
         .iter()
         .all(|t| t.iter().all(|&v| (v as usize) < o.positions.len()))
-}
-
-/// The points' box.
-fn bounds(positions: &[DVec3]) -> (DVec3, DVec3) {
-    positions
-        .iter()
-        .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), &p| {
-            (lo.min(p), hi.max(p))
-        })
 }
 
 /// The longest axis of a box.
@@ -405,8 +397,8 @@ mod tests {
         let points: Vec<DVec3> = [-1.0, -0.81, -0.8, 1.0, 3.0]
             .map(|x| DVec3::new(x, 0.0, 0.0))
             .to_vec();
-        let (lo, hi) = bounds(&points);
-        assert_eq!(longest_axis(lo, hi), 0);
+        let b = Aabb3::from_points(points.iter().copied());
+        assert_eq!(longest_axis(b.min, b.max), 0);
         // A point on a cut goes to the slab above it.
         let on_cut = -1.0 + 0.5 * CUT_OFFSET;
         let slab = slab_by_cuts(&[DVec3::new(on_cut, 0.0, 0.0)], 0, &first);
