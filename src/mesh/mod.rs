@@ -425,7 +425,8 @@ fn assemble(
     // there, at the cost of the few leaves that matter (local_field's docs).
     let local = LocalField::new(field, &positions, grid.h);
     // Smooth vertices halfway to the surface (refine::straddle), read through the pruned
-    // field (the whole tree's field per vertex was a thousand spheres on the sphere grid).
+    // field (the whole tree's field would cost a thousand spheres per vertex on the sphere
+    // grid).
     // Cells of several sheets keep their separated vertices.
     let shared =
         |i: usize| (i > 0 && cells[i - 1] == cells[i]) || cells.get(i + 1) == Some(&cells[i]);
