@@ -140,3 +140,35 @@ fn menger_sponges_are_exact_but_for_the_rounding_to_f32() {
         assert!(dev <= 3f64.sqrt() * moved + 1e-9, "level {level}: {dev}");
     }
 }
+
+#[test]
+fn smooth_vertices_straddle_a_sphere_so_its_volume_error_cancels_to_first_order() {
+    // On a sphere of radius R the QEF point of tangent planes at crossings about h/√2 away
+    // lies outside by about h²/(4R), and a flat triangle with corners on the surface lies
+    // inside by h²/(8R) on average; halfway between (refine::straddle) the two cancel. The
+    // first-order term itself, area·h²/(8R), is the scale: the error must be well under it
+    // (a quarter; measured 0.18 of it, and +0.60 of it with the QEF point alone). The
+    // deviation: vertices at most h²/(8R) outside, chords of up to √2·h at most h²/(4R)
+    // inside (measured 4.1e-4 against 6.25e-4; 8.3e-4 with the QEF point alone).
+    let (h, r) = (0.05, 1.0);
+    let tree = lowered("sphere(1);");
+    let out = csgkit::mesh::mesh_solid(
+        &tree,
+        &csgkit::mesh::MeshOptions {
+            tolerance: Some(h),
+            simplify: false,
+            ..Default::default()
+        },
+    )
+    .expect("meshes");
+    assert!(validate(&out.mesh).is_printable());
+    let exact = 4.0 / 3.0 * PI * r * r * r;
+    let first_order = 4.0 * PI * r * r * h * h / (8.0 * r);
+    let dv = out.mesh.signed_volume() - exact;
+    assert!(
+        dv.abs() <= 0.25 * first_order,
+        "ΔV {dv}, first order {first_order}"
+    );
+    let dev = out.deviation.expect("measured").max;
+    assert!(dev <= h * h / (4.0 * r), "deviation {dev}");
+}
