@@ -61,8 +61,9 @@ pub fn decimate_in_blocks(
     let Aabb3 { min: lo, max: hi } = Aabb3::from_points(positions.iter().copied());
     let axis = longest_axis(lo, hi);
     let k = slab_count(positions.len(), hi[axis] - lo[axis], surface.h);
+    let plain = || decimate(positions, triangles, keys, frozen, surface, budget);
     if k <= 2 {
-        return decimate(positions, triangles, keys, frozen, surface, budget);
+        return plain();
     }
     let slab = slab_by_cuts(positions, axis, &cuts(lo[axis], hi[axis], k));
     let in_slab: Vec<Option<u32>> = triangles
@@ -73,7 +74,7 @@ pub fn decimate_in_blocks(
         positions, triangles, keys, frozen, surface, budget, &in_slab, k,
     );
     if !whole(&first) {
-        return decimate(positions, triangles, keys, frozen, surface, budget);
+        return plain();
     }
     let keys1: Vec<u32> = first.source.iter().map(|&t| keys[t as usize]).collect();
     let frozen1 = away_from_seams(&first, triangles, &in_slab, frozen);
@@ -89,7 +90,7 @@ pub fn decimate_in_blocks(
         regions,
     );
     if !whole(&second) {
-        return decimate(positions, triangles, keys, frozen, surface, budget);
+        return plain();
     }
     Outcome {
         source: second
@@ -212,27 +213,27 @@ fn slab_of_triangle(t: &[u32; 3], slab: &[u32]) -> Option<u32> {
     (slab[t[1] as usize] == s && slab[t[2] as usize] == s).then_some(s)
 }
 
-/// One slab as a mesh of its own: its triangles (input indices) and its vertices (input
-/// indices, ascending), with the triangles renumbered onto them.
-struct SlabMesh {
+/// One group (a slab in pass 1, a region in pass 2) as a mesh of its own: its triangles
+/// (input indices) and its vertices (input indices, ascending), with the triangles
+/// renumbered onto them.
+struct GroupMesh {
     triangles: Vec<u32>,
     vertices: Vec<u32>,
     local: Vec<[u32; 3]>,
 }
 
-fn slab_mesh(triangles: &[[u32; 3]], own: Vec<u32>, vertex_count: usize) -> SlabMesh {
+fn group_mesh(triangles: &[[u32; 3]], own: Vec<u32>) -> GroupMesh {
     let mut vertices: Vec<u32> = own.iter().flat_map(|&t| triangles[t as usize]).collect();
     vertices.sort_unstable();
     vertices.dedup();
-    // Input vertex → local index, through a sorted search (a full-size map per slab would
+    // Input vertex → local index, through a sorted search (a full-size map per group would
     // be k copies of the vertex count).
     let local_of = |v: u32| vertices.binary_search(&v).expect("a slab vertex") as u32;
     let local = own
         .iter()
         .map(|&t| triangles[t as usize].map(local_of))
         .collect();
-    debug_assert!(vertices.last().is_none_or(|&v| (v as usize) < vertex_count));
-    SlabMesh {
+    GroupMesh {
         triangles: own,
         vertices,
         local,
@@ -261,10 +262,7 @@ fn pass_in_groups(
             None => seam.push(i as u32),
         }
     }
-    let meshes: Vec<SlabMesh> = own
-        .into_iter()
-        .map(|o| slab_mesh(triangles, o, positions.len()))
-        .collect();
+    let meshes: Vec<GroupMesh> = own.into_iter().map(|o| group_mesh(triangles, o)).collect();
     let outcomes: Vec<Outcome> = meshes
         .par_iter()
         .map(|m| {
@@ -289,7 +287,7 @@ fn assemble(
     positions: &[DVec3],
     triangles: &[[u32; 3]],
     budget: &[f64],
-    meshes: &[SlabMesh],
+    meshes: &[GroupMesh],
     outcomes: Vec<Outcome>,
     seam: &[u32],
 ) -> Outcome {
